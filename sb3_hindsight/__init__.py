@@ -1,0 +1,17 @@
+"""sb3_hindsight: hindsight policy gradients and hindsight actor-critics on Stable-Baselines3."""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from sb3_hindsight.envs import register_envs
+from sb3_hindsight.hpg import GCPG, HPG
+
+try:
+    __version__ = version("sb3_hindsight")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree without install
+    __version__ = "0.0.0"
+
+register_envs()
+
+ALGOS = {"hpg": HPG, "gcpg": GCPG}
+
+__all__ = ["ALGOS", "GCPG", "HPG", "__version__", "register_envs"]

@@ -1,0 +1,341 @@
+"""The shared on-policy algorithm: collect whole episodes -> relabel in hindsight -> one update per batch."""
+
+from __future__ import annotations
+
+import io
+import pathlib
+import warnings
+from collections.abc import Iterable
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.utils import obs_as_tensor
+from stable_baselines3.common.vec_env import VecEnv
+
+from sb3_hindsight.common.episode_buffer import (
+    EpisodeBuffer,
+    HindsightData,
+    check_goal_env,
+    failure_reward,
+    goal_env_method,
+    hindsight_goals,
+    relabel,
+    to_torch,
+)
+from sb3_hindsight.common.policies import CnnPolicy, GoalConditionedPolicy, MlpPolicy, MultiInputPolicy
+
+SelfHindsightAlgorithm = TypeVar("SelfHindsightAlgorithm", bound="HindsightAlgorithm")
+
+
+def _make_env(env: GymEnv | str, n_envs: int, seed: int | None) -> GymEnv:
+    if isinstance(env, str):
+        from sb3_hindsight.envs import make_goal_vec_env
+
+        return make_goal_vec_env(env, n_envs=n_envs, seed=seed)
+    return env
+
+
+class HindsightAlgorithm(OnPolicyAlgorithm):
+    """
+    Base class of the hindsight algorithms: one training step per batch of ``batch_size`` whole episodes.
+
+    Subclasses say which critic the policy carries (:meth:`_critic_kind`) and implement :meth:`_update`,
+    which turns a relabelled :class:`~sb3_hindsight.common.episode_buffer.HindsightData` into gradient
+    steps by calling the pure functions of :mod:`sb3_hindsight.common.hindsight`.
+
+    :param policy: ``"MultiInputPolicy"`` / ``"MlpPolicy"`` / ``"CnnPolicy"`` or a policy class.
+    :param env: a GoalEnv VecEnv, a gymnasium env or an env id (ours are built as fast numpy VecEnvs).
+    :param learning_rate: policy learning rate (or schedule).
+    :param batch_size: complete episodes per training step.
+    :param max_active_goals: hindsight goals sampled per episode (``None``: every achieved goal of the batch).
+    :param hindsight: learn from hindsight goals (``False`` for the goal-conditional baselines).
+    :param critic_learning_rate: learning rate of the value/Q network, when there is one.
+    :param reward_offset: added to every reward the estimator sees. ``"auto"`` makes the reward of an
+        unachieved goal 0 (the hindsight goal set assumes it; e.g. ``+1`` for the -1/0 convention of
+        gymnasium-robotics and SB3's ``BitFlippingEnv``); evaluation always reports the env's own reward.
+    :param n_envs: sub-envs when ``env`` is an id.
+    :param stats_window_size: episodes averaged for the rollout logs.
+    :param tensorboard_log: TensorBoard log folder.
+    :param policy_kwargs: keyword arguments of the policy (``net_arch``, ``weight_init``, ...).
+    :param verbose: 0, 1 or 2.
+    :param seed: seed of the policy, the env and the goal sampling.
+    :param device: torch device.
+    :param _init_setup_model: build the networks at construction.
+    """
+
+    policy_aliases: ClassVar[dict[str, type[GoalConditionedPolicy]]] = {
+        "MlpPolicy": MlpPolicy,
+        "MultiInputPolicy": MultiInputPolicy,
+        "CnnPolicy": CnnPolicy,
+    }
+    policy: GoalConditionedPolicy
+    rollout_buffer: EpisodeBuffer  # type: ignore[assignment]
+    hindsight: bool = True
+
+    def __init__(
+        self,
+        policy: str | type[GoalConditionedPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 5e-4,
+        batch_size: int = 2,
+        max_active_goals: int | None = None,
+        critic_learning_rate: float = 1e-3,
+        reward_offset: float | str = "auto",
+        n_envs: int = 1,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        _init_setup_model: bool = True,
+    ) -> None:
+        if max_active_goals is not None and max_active_goals < 1:
+            raise ValueError(f"max_active_goals must be None or a positive number of goals, got {max_active_goals}.")
+        if not (reward_offset == "auto" or isinstance(reward_offset, (int, float))):
+            raise ValueError(f"reward_offset must be 'auto' or a number, got {reward_offset!r}.")
+        self.batch_size = batch_size
+        self.max_active_goals = max_active_goals
+        self.critic_learning_rate = critic_learning_rate
+        self.reward_offset = reward_offset
+        self.n_envs_requested = n_envs
+        super().__init__(
+            policy,
+            _make_env(env, n_envs, seed),
+            learning_rate=learning_rate,
+            n_steps=1,
+            gamma=1.0,
+            gae_lambda=1.0,
+            ent_coef=0.0,
+            vf_coef=0.0,
+            max_grad_norm=float("inf"),
+            use_sde=False,
+            sde_sample_freq=-1,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            policy_kwargs=policy_kwargs,
+            verbose=verbose,
+            seed=seed,
+            device=device,
+            _init_setup_model=False,
+            supported_action_spaces=(spaces.Discrete,),
+        )
+        if _init_setup_model:
+            self._setup_model()
+
+    # ------------------------------------------------------------------ set-up
+    def _critic_kind(self) -> str | None:
+        """``None``, ``"value"`` or ``"q"``: the critic the policy must carry."""
+        return None
+
+    def _setup_model(self) -> None:
+        check_goal_env(self.observation_space, self.env)
+        self._setup_lr_schedule()
+        self.set_random_seed(self.seed)
+        self._goal_rng = np.random.default_rng(self.seed)
+        policy_kwargs = dict(self.policy_kwargs)
+        policy_kwargs.setdefault("critic", self._critic_kind())
+        policy_kwargs.setdefault("critic_learning_rate", self.critic_learning_rate)
+        self.policy = self.policy_class(self.observation_space, self.action_space, self.lr_schedule, **policy_kwargs)
+        self.policy = self.policy.to(self.device)
+        self.rollout_buffer = EpisodeBuffer(self.batch_size, self.observation_space, self.n_envs)  # type: ignore[arg-type]
+        self._n_updates = 0
+        if self.env is not None:
+            self._bind_goal_env(self.env)
+
+    def _bind_goal_env(self, env: VecEnv) -> None:
+        check_goal_env(env.observation_space, env)
+        self._compute_reward = goal_env_method(env, "compute_reward")
+        self._compute_terminated = goal_env_method(env, "compute_terminated")
+
+    def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
+        super().set_env(env, force_reset)
+        self._bind_goal_env(self.env)  # type: ignore[arg-type]
+        if force_reset:
+            self.rollout_buffer = EpisodeBuffer(self.batch_size, self.observation_space, self.n_envs)  # type: ignore[arg-type]
+
+    def _resolve_reward_offset(self) -> float:
+        """The numeric reward offset (probing the env's failure reward for ``"auto"``)."""
+        if self.reward_offset != "auto":
+            return float(self.reward_offset)
+        assert self._last_obs is not None
+        failure = failure_reward(self.observation_space, self._compute_reward, self._last_obs)  # type: ignore[arg-type]
+        if failure is None or failure == 0.0:
+            return 0.0
+        if self.verbose >= 1:
+            print(f"{type(self).__name__}: the env gives {failure} for an unachieved goal; rewards are shifted by {-failure}.")
+        return -failure
+
+    def _setup_learn(
+        self,
+        total_timesteps: int,
+        callback: Any = None,
+        reset_num_timesteps: bool = True,
+        tb_log_name: str = "run",
+        progress_bar: bool = False,
+    ) -> tuple[int, BaseCallback]:
+        resumed = not reset_num_timesteps and self._last_obs is not None
+        total_timesteps, callback = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        if resumed:
+            self._restore_training_state()
+        else:
+            self.rollout_buffer.reset_running()
+        self._reward_offset_value = self._resolve_reward_offset()
+        if self._compute_terminated is None:
+            self._compute_terminated = self._terminated_from_reward
+        return total_timesteps, callback
+
+    def _terminated_from_reward(self, achieved: np.ndarray, desired: np.ndarray, info: dict) -> np.ndarray:
+        # Envs without compute_terminated (SB3's BitFlippingEnv): success is any reward but the failure one.
+        reward = np.asarray(self._compute_reward(achieved, desired, info), dtype=np.float64)
+        return reward + self._reward_offset_value != 0
+
+    # ------------------------------------------------------------- collection
+    def collect_rollouts(
+        self,
+        env: VecEnv,
+        callback: BaseCallback,
+        rollout_buffer: EpisodeBuffer,  # type: ignore[override]
+        n_rollout_steps: int,
+    ) -> bool:
+        """
+        Step the VecEnv until ``batch_size`` complete episodes are stored (``n_rollout_steps`` is unused).
+
+        :return: ``False`` if a callback stopped training.
+        """
+        assert self._last_obs is not None, "No previous observation was provided"
+        self.policy.set_training_mode(False)
+        callback.on_rollout_start()
+        while not rollout_buffer.full:
+            with th.no_grad():
+                actions = self.policy(obs_as_tensor(self._last_obs, self.device)).cpu().numpy()  # type: ignore[arg-type]
+            new_obs, rewards, dones, infos = env.step(actions)
+            self.num_timesteps += env.num_envs
+            callback.update_locals(locals())
+            if not callback.on_step():
+                return False
+            self._update_info_buffer(infos, dones)
+            rollout_buffer.add(self._last_obs, actions, rewards, dones, infos)  # type: ignore[arg-type]
+            self._last_obs = new_obs  # type: ignore[assignment]
+        callback.update_locals(locals())
+        callback.on_rollout_end()
+        return True
+
+    # ---------------------------------------------------------------- training
+    def prepare_batch(self) -> HindsightData:
+        """Take the next batch from the buffer, find its hindsight goals and relabel it."""
+        batch = self.rollout_buffer.get()
+        offset = self._reward_offset_value
+        if self.hindsight:
+            goals = hindsight_goals(batch, self.max_active_goals, self._goal_rng)
+            goal_rewards, goal_alive = relabel(batch, goals, self._compute_reward, self._compute_terminated, offset)
+        else:
+            goals = np.zeros((0, *batch.desired_goals.shape[1:]), dtype=np.float32)
+            goal_rewards = np.zeros((batch.n_episodes, 0, batch.actions.shape[1]), dtype=np.float32)
+            goal_alive = goal_rewards.astype(bool)
+        batch.rewards = (batch.rewards + offset) * batch.action_mask
+        return to_torch(batch, goals, goal_rewards, goal_alive, self.device)
+
+    def train(self) -> None:
+        """One training step on the next batch of whole episodes."""
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self.policy.optimizer)
+        data = self.prepare_batch()
+        stats = self._update(data)
+        self._n_updates += 1
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/n_goals", int(data.goals.shape[0]))
+        self.logger.record("train/batch_steps", int(data.action_mask.sum()))
+        for key, value in stats.items():
+            self.logger.record(f"train/{key}", value)
+
+    def _update(self, data: HindsightData) -> dict[str, float]:
+        """Gradient steps on one relabelled batch; returns the values to log."""
+        raise NotImplementedError
+
+    def _step(self, loss: th.Tensor, optimizer: th.optim.Optimizer, name: str) -> float:
+        """Back-propagate ``loss`` and step ``optimizer``, refusing non-finite losses before any change."""
+        value = float(loss.detach())
+        if not np.isfinite(value):
+            raise RuntimeError(
+                f"The {name} is {value} at training batch {self._n_updates + 1}: the update was skipped and the "
+                "parameters are unchanged; lower the learning rate (or check the env's rewards for NaN/inf)."
+            )
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+        return value
+
+    # ---------------------------------------------------------- save and load
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        state_dicts = ["policy", "policy.optimizer"]
+        if self.policy.critic_optimizer is not None:
+            state_dicts.append("policy.critic_optimizer")
+        return state_dicts, []
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "_compute_reward", "_compute_terminated", "_reward_offset_value"]
+
+    def save(
+        self,
+        path: str | pathlib.Path | io.BufferedIOBase,
+        exclude: Iterable[str] | None = None,
+        include: Iterable[str] | None = None,
+    ) -> None:
+        """
+        Save the model; also records the RNG states (and the env's, when it has ``get_state``) so that a
+        loaded model continued with ``learn(..., reset_num_timesteps=False)`` on ``env=`` the same kind of env
+        repeats an uninterrupted run exactly.
+        """
+        self._training_state = {
+            "torch": th.get_rng_state(),
+            "numpy": np.random.get_state(),
+            "env": self.env.get_state() if self.env is not None and hasattr(self.env, "get_state") else None,
+        }
+        try:
+            super().save(path, exclude, include)
+        finally:
+            del self._training_state
+
+    def _restore_training_state(self) -> None:
+        state = getattr(self, "_training_state", None)
+        if state is None:
+            return
+        th.set_rng_state(state["torch"])
+        np.random.set_state(state["numpy"])
+        if state["env"] is not None and self.env is not None and hasattr(self.env, "set_state"):
+            self.env.set_state(state["env"])
+        elif self.env is not None:
+            warnings.warn(
+                "The env cannot restore its saved state (no get_state/set_state): training continues from the saved "
+                "observation, but the run will not repeat an uninterrupted one exactly.",
+                stacklevel=3,
+            )
+        del self._training_state
+
+    def learn(
+        self: SelfHindsightAlgorithm,
+        total_timesteps: int,
+        callback: Any = None,
+        log_interval: int = 1,
+        tb_log_name: str = "run",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfHindsightAlgorithm:
+        """
+        Train until ``total_timesteps`` env steps (whole episodes are kept together, so the last batch may end a
+        few steps past the budget).
+        """
+        return super().learn(
+            total_timesteps=total_timesteps,
+            callback=callback,
+            log_interval=log_interval,
+            tb_log_name=tb_log_name,
+            reset_num_timesteps=reset_num_timesteps,
+            progress_bar=progress_bar,
+        )

@@ -1,0 +1,370 @@
+"""Whole-episode storage for on-policy hindsight learning, and relabelling through the GoalEnv methods."""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnv
+
+ACHIEVED_KEY = "achieved_goal"
+DESIRED_KEY = "desired_goal"
+STATE_KEY = "observation"
+GOAL_ENV_KEYS = (STATE_KEY, ACHIEVED_KEY, DESIRED_KEY)
+
+
+def check_goal_env(observation_space: spaces.Space, env: VecEnv | None = None) -> None:
+    """
+    Raise a one-sentence error when an environment does not follow the GoalEnv convention.
+
+    :param observation_space: the env's observation space.
+    :param env: the VecEnv, to check for ``compute_reward``.
+    """
+    if not isinstance(observation_space, spaces.Dict):
+        raise ValueError(
+            f"Hindsight algorithms need a GoalEnv with a Dict observation space (keys {', '.join(GOAL_ENV_KEYS)}), "
+            f"got {type(observation_space).__name__}: wrap your env so it returns observation/achieved_goal/desired_goal."
+        )
+    missing = [key for key in GOAL_ENV_KEYS if key not in observation_space.spaces]
+    if missing:
+        raise ValueError(
+            f"The observation space lacks the GoalEnv key(s) {missing}: it needs observation, achieved_goal and desired_goal."
+        )
+    achieved, desired = observation_space[ACHIEVED_KEY], observation_space[DESIRED_KEY]
+    if achieved.shape != desired.shape:
+        raise ValueError(
+            f"achieved_goal has shape {achieved.shape} but desired_goal has shape {desired.shape}: "
+            "hindsight relabels desired goals with achieved goals, so the two must have the same shape."
+        )
+    if env is not None and not _has_method(env, "compute_reward"):
+        raise ValueError(
+            "The environment has no compute_reward(achieved_goal, desired_goal, info) method: hindsight needs it to "
+            "relabel rewards (follow the gymnasium-robotics GoalEnv convention)."
+        )
+
+
+def _has_method(env: VecEnv, name: str) -> bool:
+    if callable(getattr(env, name, None)):
+        return True
+    try:
+        return bool(env.has_attr(name))
+    except AttributeError:
+        return False
+
+
+def goal_env_method(env: VecEnv, name: str) -> Callable[..., np.ndarray] | None:
+    """
+    The vectorised GoalEnv method ``name`` of a VecEnv (its own, or that of its first sub-env), or ``None``.
+
+    :param env: the VecEnv.
+    :param name: ``compute_reward``, ``compute_terminated`` or ``compute_truncated``.
+    """
+    method = getattr(env, name, None)
+    if callable(method):
+        return method
+    if not _has_method(env, name):
+        return None
+
+    def call(*args: Any) -> np.ndarray:
+        return env.env_method(name, *args, indices=[0])[0]
+
+    return call
+
+
+@dataclass
+class EpisodeBatch:
+    """
+    A batch of whole episodes, padded to the longest one (``T`` actions).
+
+    :param observations: each key ``[E, T + 1, ...]``: states ``s_0 .. s_L`` (the last from
+        ``terminal_observation``), padded by repeating the final state.
+    :param actions: ``[E, T]`` action indices (0 at padded slots).
+    :param rewards: ``[E, T]`` rewards the env gave for the original goals.
+    :param action_mask: ``[E, T]`` real actions.
+    :param lengths: ``[E]`` number of actions of each episode.
+    """
+
+    observations: dict[str, np.ndarray]
+    actions: np.ndarray
+    rewards: np.ndarray
+    action_mask: np.ndarray
+    lengths: np.ndarray
+
+    @property
+    def n_episodes(self) -> int:
+        return int(self.actions.shape[0])
+
+    @property
+    def achieved_goals(self) -> np.ndarray:
+        return self.observations[ACHIEVED_KEY]
+
+    @property
+    def desired_goals(self) -> np.ndarray:
+        """``[E, D]`` the goal each episode pursued."""
+        return self.observations[DESIRED_KEY][:, 0]
+
+
+@dataclass
+class HindsightData:
+    """
+    Tensors of one batch, relabelled for its hindsight goals (see :mod:`sb3_hindsight.common.hindsight`).
+
+    :param observations: each key ``[E, T + 1, ...]``.
+    :param actions: ``[E, T]``.
+    :param action_mask: ``[E, T]``.
+    :param rewards: ``[E, T]`` original-goal rewards.
+    :param goals: ``[G, D]`` the hindsight goal set shared by the batch.
+    :param goal_rewards: ``[E, G, T]`` relabelled rewards (cut after the goal is first achieved).
+    :param goal_alive: ``[E, G, T]`` actions that belong to each relabelled episode.
+    """
+
+    observations: dict[str, th.Tensor]
+    actions: th.Tensor
+    action_mask: th.Tensor
+    rewards: th.Tensor
+    goals: th.Tensor
+    goal_rewards: th.Tensor
+    goal_alive: th.Tensor
+
+    @property
+    def states(self) -> dict[str, th.Tensor]:
+        """The states before each action, ``[E, T, ...]``."""
+        return {key: value[:, :-1] for key, value in self.observations.items()}
+
+    @property
+    def desired_goals(self) -> th.Tensor:
+        return self.observations[DESIRED_KEY][:, 0]
+
+
+class EpisodeBuffer:
+    """
+    Collects whole episodes from a VecEnv of any size, ``batch_size`` complete episodes per training step.
+
+    Episodes still running when a batch is full continue into the next batch; episodes that complete
+    beyond ``batch_size`` wait for the next batch. No step is dropped or counted twice.
+
+    :param batch_size: complete episodes per batch.
+    :param observation_space: the Dict observation space.
+    :param n_envs: number of sub-envs of the VecEnv.
+    :param initial_capacity: steps preallocated per running episode (grows when exceeded).
+    """
+
+    def __init__(self, batch_size: int, observation_space: spaces.Dict, n_envs: int, initial_capacity: int = 64) -> None:
+        if batch_size < 1:
+            raise ValueError(f"batch_size must be a positive number of episodes, got {batch_size}.")
+        self.batch_size = batch_size
+        self.observation_space = observation_space
+        self.n_envs = n_envs
+        self._capacity = initial_capacity
+        self._obs = {
+            key: np.zeros((n_envs, initial_capacity + 1, *space.shape), dtype=space.dtype)
+            for key, space in observation_space.spaces.items()
+        }
+        self._actions = np.zeros((n_envs, initial_capacity), dtype=np.int64)
+        self._rewards = np.zeros((n_envs, initial_capacity), dtype=np.float32)
+        self._steps = np.zeros(n_envs, dtype=np.int64)
+        self._completed: deque[tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]] = deque()
+        self._env_index = np.arange(n_envs)
+
+    @property
+    def n_completed(self) -> int:
+        return len(self._completed)
+
+    @property
+    def full(self) -> bool:
+        return len(self._completed) >= self.batch_size
+
+    def reset_running(self) -> None:
+        """Forget the episodes in progress (after the env was reset)."""
+        self._steps[:] = 0
+
+    def _grow(self) -> None:
+        extra = self._capacity
+        self._obs = {key: np.concatenate([value, np.zeros_like(value[:, :extra])], axis=1) for key, value in self._obs.items()}
+        self._actions = np.concatenate([self._actions, np.zeros_like(self._actions)], axis=1)
+        self._rewards = np.concatenate([self._rewards, np.zeros_like(self._rewards)], axis=1)
+        self._capacity += extra
+
+    def add(
+        self,
+        obs: dict[str, np.ndarray],
+        actions: np.ndarray,
+        rewards: np.ndarray,
+        dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        """
+        Store one step of every sub-env.
+
+        :param obs: the observations the actions were taken in (each ``[n_envs, ...]``).
+        :param actions: ``[n_envs]``.
+        :param rewards: ``[n_envs]``.
+        :param dones: ``[n_envs]`` episode ended (terminated or truncated) with this step.
+        :param infos: per-env infos; ended episodes carry ``terminal_observation``.
+        """
+        if int(self._steps.max()) >= self._capacity:
+            self._grow()
+        steps = self._steps
+        for key, value in obs.items():
+            self._obs[key][self._env_index, steps] = value
+        self._actions[self._env_index, steps] = np.asarray(actions).reshape(self.n_envs)
+        self._rewards[self._env_index, steps] = rewards
+        self._steps += 1
+        for env_idx in np.flatnonzero(dones):
+            self._finish(int(env_idx), infos[env_idx]["terminal_observation"])
+
+    def _finish(self, env_idx: int, terminal_obs: dict[str, np.ndarray]) -> None:
+        length = int(self._steps[env_idx])
+        observations = {}
+        for key, value in self._obs.items():
+            episode = value[env_idx, : length + 1].copy()
+            episode[length] = terminal_obs[key]
+            observations[key] = episode
+        self._completed.append(
+            (observations, self._actions[env_idx, :length].copy(), self._rewards[env_idx, :length].copy())
+        )
+        self._steps[env_idx] = 0
+
+    def get(self) -> EpisodeBatch:
+        """Remove and return the oldest ``batch_size`` complete episodes, padded."""
+        assert self.full, f"Only {len(self._completed)} of {self.batch_size} episodes are complete."
+        episodes = [self._completed.popleft() for _ in range(self.batch_size)]
+        lengths = np.array([len(actions) for _, actions, _ in episodes], dtype=np.int64)
+        horizon = int(lengths.max())
+        n = self.batch_size
+        observations = {}
+        for key in self._obs:
+            stacked = np.empty((n, horizon + 1, *self._obs[key].shape[2:]), dtype=self._obs[key].dtype)
+            for i, (obs, _, _) in enumerate(episodes):
+                stacked[i, : lengths[i] + 1] = obs[key]
+                stacked[i, lengths[i] + 1 :] = obs[key][-1]
+            observations[key] = stacked
+        actions = np.zeros((n, horizon), dtype=np.int64)
+        rewards = np.zeros((n, horizon), dtype=np.float32)
+        for i, (_, episode_actions, episode_rewards) in enumerate(episodes):
+            actions[i, : lengths[i]] = episode_actions
+            rewards[i, : lengths[i]] = episode_rewards
+        action_mask = np.arange(horizon)[None, :] < lengths[:, None]
+        return EpisodeBatch(observations, actions, rewards, action_mask, lengths)
+
+
+def hindsight_goals(batch: EpisodeBatch, max_active_goals: int | None, rng: np.random.Generator) -> np.ndarray:
+    """
+    The hindsight goal set of a batch: the unique goals achieved after at least one action.
+
+    A goal achieved only in a reset state earns nothing (the reset state is never checked), so it is left
+    out. With ``max_active_goals``, at most that many of each episode's achieved goals are sampled without
+    replacement; the union is the goal set, and every episode is evaluated on every goal of it.
+
+    :param batch: the episodes.
+    :param max_active_goals: cap per episode, or ``None`` for all.
+    :param rng: the generator used for the sampling.
+    :return: ``[G, D]`` goals (may be empty).
+    """
+    achieved = batch.achieved_goals[:, 1:]
+    goal_shape = achieved.shape[2:]
+    flat = achieved.reshape(achieved.shape[0], achieved.shape[1], -1)
+    if max_active_goals is None:
+        real = flat[batch.action_mask]
+        goals = np.unique(real, axis=0)
+    else:
+        chosen = []
+        for i in range(batch.n_episodes):
+            episode_goals = np.unique(flat[i, : batch.lengths[i]], axis=0)
+            if len(episode_goals) > max_active_goals:
+                episode_goals = episode_goals[rng.choice(len(episode_goals), size=max_active_goals, replace=False)]
+            chosen.append(episode_goals)
+        goals = np.unique(np.concatenate(chosen, axis=0), axis=0)
+    return goals.reshape(len(goals), *goal_shape)
+
+
+def relabel(
+    batch: EpisodeBatch,
+    goals: np.ndarray,
+    compute_reward: Callable[..., np.ndarray],
+    compute_terminated: Callable[..., np.ndarray] | None,
+    reward_offset: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Rewards and relabelled-episode masks of every (episode, goal, action), in one vectorised call each.
+
+    The reward after action ``t`` is ``compute_reward(achieved_goal[t + 1], goal, info)`` with ``info`` a
+    dict of arrays holding ``time_step = t + 1``. A relabelled episode ends with the first action after
+    which ``compute_terminated`` is true (never, when the env does not define it).
+
+    :param batch: the episodes.
+    :param goals: ``[G, D]``.
+    :param compute_reward: the env's vectorised ``compute_reward``.
+    :param compute_terminated: the env's vectorised ``compute_terminated`` or ``None``.
+    :param reward_offset: added to every relabelled reward (see the algorithms' ``reward_offset``).
+    :return: ``rewards`` and ``alive``, both ``[E, G, T]``.
+    """
+    n_episodes, horizon = batch.actions.shape
+    n_goals = len(goals)
+    if n_goals == 0:
+        empty = np.zeros((n_episodes, 0, horizon), dtype=np.float32)
+        return empty, empty.astype(bool)
+    goal_shape = goals.shape[1:]
+    achieved = np.broadcast_to(batch.achieved_goals[:, None, 1:], (n_episodes, n_goals, horizon, *goal_shape))
+    desired = np.broadcast_to(goals[None, :, None], (n_episodes, n_goals, horizon, *goal_shape))
+    time_step = np.broadcast_to(np.arange(1, horizon + 1), (n_episodes, n_goals, horizon))
+    rows = n_episodes * n_goals * horizon
+    achieved = achieved.reshape(rows, *goal_shape)
+    desired = desired.reshape(rows, *goal_shape)
+    info = {"time_step": time_step.reshape(rows)}
+    rewards = np.asarray(compute_reward(achieved, desired, info), dtype=np.float32).reshape(n_episodes, n_goals, horizon)
+    mask = np.broadcast_to(batch.action_mask[:, None], rewards.shape)
+    if compute_terminated is None:
+        alive = mask.copy()
+    else:
+        terminated = np.asarray(compute_terminated(achieved, desired, info), dtype=bool).reshape(rewards.shape)
+        ended_before = np.cumsum(terminated, axis=-1) - terminated > 0
+        alive = mask & ~ended_before
+    rewards = (rewards + reward_offset) * alive
+    return rewards, alive
+
+
+def failure_reward(observation_space: spaces.Dict, compute_reward: Callable[..., np.ndarray], sample: dict) -> float | None:
+    """
+    The reward the env gives when the goal is *not* achieved, probed on a reset observation.
+
+    :param observation_space: the Dict observation space.
+    :param compute_reward: the env's vectorised ``compute_reward``.
+    :param sample: a (batched) observation from ``reset``.
+    :return: the reward for a pair (achieved, desired) that differs, or ``None`` when no such pair is found.
+    """
+    achieved = np.asarray(sample[ACHIEVED_KEY])[:1]
+    desired_space = observation_space[DESIRED_KEY]
+    candidates = [np.asarray(sample[DESIRED_KEY])[:1]]
+    if isinstance(desired_space, spaces.Box):
+        high = np.where(np.isfinite(desired_space.high), desired_space.high, 1e6)
+        low = np.where(np.isfinite(desired_space.low), desired_space.low, -1e6)
+        candidates += [high[None].astype(desired_space.dtype), low[None].astype(desired_space.dtype)]
+    for desired in candidates:
+        if np.array_equal(desired, achieved):
+            continue
+        reward = np.asarray(compute_reward(achieved, desired, {"time_step": np.ones(1, dtype=np.int64)}), dtype=np.float64)
+        return float(reward.reshape(-1)[0])
+    return None
+
+
+def to_torch(batch: EpisodeBatch, goals: np.ndarray, goal_rewards: np.ndarray, goal_alive: np.ndarray, device: th.device) -> HindsightData:
+    """Move a relabelled batch to ``device`` as :class:`HindsightData`."""
+
+    def tensor(array: np.ndarray, dtype: th.dtype | None = None) -> th.Tensor:
+        return th.as_tensor(np.ascontiguousarray(array), device=device, dtype=dtype)
+
+    return HindsightData(
+        observations={key: tensor(value) for key, value in batch.observations.items()},
+        actions=tensor(batch.actions),
+        action_mask=tensor(batch.action_mask),
+        rewards=tensor(batch.rewards),
+        goals=tensor(goals, th.float32),
+        goal_rewards=tensor(goal_rewards),
+        goal_alive=tensor(goal_alive),
+    )

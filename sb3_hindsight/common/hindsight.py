@@ -1,0 +1,222 @@
+"""The hindsight estimators as small pure tensor functions.
+
+Every equation of the thesis that an algorithm uses has exactly one home here. The functions take and
+return ``torch`` tensors and know nothing of environments, policies or optimisers.
+
+Shapes (``E`` episodes of a batch, ``G`` hindsight goals, ``T`` action slots, padded):
+
+- ``log_probs``: ``[E, G, T]`` -- ``log pi(a_t | s_t, g)`` for every hindsight goal ``g``;
+- ``original_log_probs``: ``[E, T]`` -- ``log pi(a_t | s_t, g_i)`` for the goal each episode pursued;
+- ``action_mask``: ``[E, T]`` -- ``True`` where ``a_t`` is a real action of episode ``i``;
+- ``rewards``: ``[E, G, T]`` -- the relabelled reward ``r_{t+1}(g)`` that follows ``a_t``, already zero
+  after the first state that achieves ``g`` (the relabelled episode ends there);
+- ``alive``: ``[E, G, T]`` -- ``True`` where ``a_t`` belongs to the relabelled episode of goal ``g``.
+
+Index convention: ``t`` is 0-based over actions; the reward after ``a_t`` is ``r_{t+1}`` and the
+per-decision importance weight of that reward is the ratio product over ``a_0 .. a_t`` (inclusive).
+"""
+
+from __future__ import annotations
+
+import torch as th
+
+
+def log_ratio_cumsum(log_probs: th.Tensor, original_log_probs: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
+    """
+    Log of the per-decision importance ratios ``rho[i, g, t] = prod_{k<=t} pi(a_k|s_k,g) / pi(a_k|s_k,g_i)``.
+
+    Accumulated in log space (no overflow for long episodes); padded actions add nothing.
+
+    :param log_probs: ``[E, G, T]`` log-probabilities under the hindsight goals.
+    :param original_log_probs: ``[E, T]`` log-probabilities under the original goals.
+    :param action_mask: ``[E, T]`` real actions.
+    :return: ``[E, G, T]`` cumulative log-ratios (carry no gradient).
+    """
+    log_ratios = (log_probs - original_log_probs.unsqueeze(1)).detach()
+    return th.cumsum(log_ratios * action_mask.unsqueeze(1), dim=-1)
+
+
+def episode_log_ratio(log_ratio_cum: th.Tensor) -> th.Tensor:
+    """
+    Log of the whole-trajectory ratio ``prod_k pi(a_k|s_k,g) / pi(a_k|s_k,g_i)`` of each episode and goal.
+
+    :param log_ratio_cum: ``[E, G, T]`` output of :func:`log_ratio_cumsum`.
+    :return: ``[E, G, 1]``.
+    """
+    # Padded slots repeat the last cumulative value, so the final slot holds the whole product.
+    return log_ratio_cum[..., -1:]
+
+
+def normalized_weights(log_rho: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
+    """
+    Weighted importance sampling: ``w[i, g, t] = rho[i, g, t] / sum_j rho[j, g, t]`` over the episodes.
+
+    Computed as a masked softmax over the episode dimension, so log-ratios of +-1000 stay finite. Slots
+    that no episode reaches get weight 0.
+
+    :param log_rho: ``[E, G, T]`` log importance ratios.
+    :param action_mask: ``[E, T]`` real actions (only those take part in the normalisation).
+    :return: ``[E, G, T]`` weights summing to 1 over ``E`` wherever some episode has an action.
+    """
+    mask = action_mask.unsqueeze(1).expand_as(log_rho)
+    masked = log_rho.masked_fill(~mask, float("-inf"))
+    log_norm = th.logsumexp(masked, dim=0, keepdim=True)
+    weights = th.exp(masked - log_norm)
+    return th.nan_to_num(weights, nan=0.0)
+
+
+def unnormalized_weights(log_rho: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
+    """
+    Ordinary importance sampling: ``rho[i, g, t]`` itself (the ``1/N`` is applied by the loss).
+
+    :param log_rho: ``[E, G, T]`` log importance ratios.
+    :param action_mask: ``[E, T]`` real actions.
+    :return: ``[E, G, T]`` ratios, 0 at padded slots.
+    """
+    return th.exp(log_rho) * action_mask.unsqueeze(1)
+
+
+def hindsight_weights(
+    log_probs: th.Tensor,
+    original_log_probs: th.Tensor,
+    action_mask: th.Tensor,
+    weighted: bool = True,
+    per_decision: bool = True,
+    importance_weights: bool = True,
+) -> th.Tensor:
+    """
+    The importance weight of the reward that follows each action, for every hindsight goal.
+
+    :param log_probs: ``[E, G, T]`` log-probabilities under the hindsight goals.
+    :param original_log_probs: ``[E, T]`` log-probabilities under the original goals.
+    :param action_mask: ``[E, T]`` real actions.
+    :param weighted: normalise the ratios over the episodes of the batch (weighted importance sampling).
+    :param per_decision: the reward after ``a_t`` is weighted by the ratios up to ``a_t`` (eq. 3.2/3.6)
+        instead of the whole trajectory's ratio (eq. 3.1).
+    :param importance_weights: ``False`` gives the thesis ablation: every weight is 1 (the ``1/N`` of the
+        loss remains).
+    :return: ``[E, G, T]`` weights; they carry no gradient.
+    """
+    mask = action_mask.unsqueeze(1).expand_as(log_probs)
+    if not importance_weights:
+        return mask.to(log_probs.dtype)
+    log_rho = log_ratio_cumsum(log_probs, original_log_probs, action_mask)
+    if per_decision:
+        return normalized_weights(log_rho, action_mask) if weighted else unnormalized_weights(log_rho, action_mask)
+    # Whole-trajectory ratios: one weight per (episode, goal), normalised over every episode of the batch.
+    has_actions = action_mask.any(dim=1, keepdim=True)
+    log_rho = episode_log_ratio(log_rho)
+    weights = normalized_weights(log_rho, has_actions) if weighted else unnormalized_weights(log_rho, has_actions)
+    return weights * mask
+
+
+def reverse_cumsum(values: th.Tensor) -> th.Tensor:
+    """
+    ``out[..., t] = sum_{t' >= t} values[..., t']`` along the last dimension.
+
+    :param values: any tensor.
+    :return: tensor of the same shape.
+    """
+    return values.flip(-1).cumsum(-1).flip(-1)
+
+
+def returns_to_go(rewards: th.Tensor) -> th.Tensor:
+    """
+    Undiscounted return that follows each action: ``sum_{t' >= t} r_{t'+1}`` (eq. 2.43).
+
+    :param rewards: ``[..., T]`` reward after each action (0 at padded slots).
+    :return: ``[..., T]``.
+    """
+    return reverse_cumsum(rewards)
+
+
+def weighted_returns(weights: th.Tensor, rewards: th.Tensor) -> th.Tensor:
+    """
+    The HPG return term of each action: ``sum_{t' >= t} w[i, g, t'] * r_{t'+1}(g)`` (eq. 3.2 / 3.6).
+
+    :param weights: ``[E, G, T]`` from :func:`hindsight_weights`.
+    :param rewards: ``[E, G, T]`` relabelled rewards.
+    :return: ``[E, G, T]``.
+    """
+    return reverse_cumsum(weights * rewards)
+
+
+def policy_gradient_loss(log_probs: th.Tensor, returns: th.Tensor, mask: th.Tensor) -> th.Tensor:
+    """
+    Surrogate loss whose gradient is the (hindsight) policy gradient estimate.
+
+    ``-(1/N) sum_i sum_g sum_t log pi(a_t|s_t,g) * returns[i,g,t]``: goals are summed with weight 1
+    (uniform goal distribution assumed) and episodes averaged.
+
+    :param log_probs: ``[E, ..., T]`` log-probabilities (with gradient).
+    :param returns: same shape, the (weighted) return or advantage term (no gradient).
+    :param mask: same shape (or broadcastable), which terms count.
+    :return: scalar loss.
+    """
+    n_episodes = log_probs.shape[0]
+    return -(log_probs * returns.detach() * mask).sum() / n_episodes
+
+
+def hpg_return_term(
+    weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, baseline: th.Tensor | None = None
+) -> th.Tensor:
+    """
+    The factor multiplying ``grad log pi(a_t|s_t,g)`` in HPG (eq. 3.6) and HPG+B (eq. 3.4-3.5).
+
+    :param weights: ``[E, G, T]`` importance weights of the reward after each action.
+    :param rewards: ``[E, G, T]`` relabelled rewards (cut after the goal is first achieved).
+    :param alive: ``[E, G, T]`` actions that belong to the relabelled episode.
+    :param baseline: optional ``[E, G, T]`` value estimates ``b(s_t, g, t)``; subtracted with the weight
+        of the same action, ``w[i, g, t] * b``.
+    :return: ``[E, G, T]`` (zero where not alive).
+    """
+    term = weighted_returns(weights, rewards)
+    if baseline is not None:
+        term = term - weights * baseline.detach()
+    return term * alive
+
+
+def gcpg_return_term(rewards: th.Tensor, action_mask: th.Tensor, baseline: th.Tensor | None = None) -> th.Tensor:
+    """
+    The factor multiplying ``grad log pi(a_t|s_t,g_i)`` in GCPG (eq. 2.43) and GCPG+B (eq. 2.44).
+
+    :param rewards: ``[E, T]`` rewards of the original goals.
+    :param action_mask: ``[E, T]`` real actions.
+    :param baseline: optional ``[E, T]`` value estimates ``b(s_t, g_i, t)``.
+    :return: ``[E, T]``.
+    """
+    term = returns_to_go(rewards)
+    if baseline is not None:
+        term = term - baseline.detach()
+    return term * action_mask
+
+
+def td_targets(rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor) -> th.Tensor:
+    """
+    One-step TD(0) targets ``r_{t+1} + V(s_{t+1})``, with ``V = 0`` after the last state of an episode.
+
+    :param rewards: ``[..., T]`` reward after each action.
+    :param next_values: ``[..., T]`` value of the state after each action (no gradient).
+    :param alive: ``[..., T]`` real actions of the (relabelled) episode.
+    :return: ``[..., T]``.
+    """
+    # The state after the last action is terminal or the horizon: its value is 0.
+    next_alive = th.zeros_like(alive)
+    next_alive[..., :-1] = alive[..., 1:]
+    return (rewards + next_values.detach() * next_alive) * alive
+
+
+def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
+    """
+    Kish's effective sample size ``(sum w)^2 / sum w^2`` over episodes, averaged over goals and steps.
+
+    :param weights: ``[E, G, T]`` importance weights.
+    :param action_mask: ``[E, T]`` real actions.
+    :return: scalar tensor in ``[1, E]`` (0 for an empty batch).
+    """
+    total = weights.sum(0)
+    squares = (weights**2).sum(0)
+    valid = squares > 0
+    if not bool(valid.any()):
+        return weights.new_zeros(())
+    return (total[valid] ** 2 / squares[valid]).mean()

@@ -1,0 +1,307 @@
+"""Goal-conditional policies and critics that evaluate many goals per state in one batched forward."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.preprocessing import preprocess_obs
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from torch import nn
+
+from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
+
+GOAL_KEY = "desired_goal"
+STATE_KEY = "observation"
+
+
+def init_weights(module: nn.Module, weight_init: str, init_std: float) -> None:
+    """
+    Initialise every linear and convolutional layer of ``module`` as the thesis does (biases 0).
+
+    :param module: the module whose layers are initialised in place.
+    :param weight_init: ``"truncated_normal"`` (normal with ``init_std``, redrawn beyond two std),
+        ``"glorot"`` (variance scaling) or ``"default"`` (leave PyTorch's initialisation).
+    :param init_std: standard deviation of the truncated normal.
+    """
+    if weight_init == "default":
+        return
+    if weight_init not in ("truncated_normal", "glorot"):
+        raise ValueError(f"Unknown weight_init {weight_init!r}: use 'truncated_normal', 'glorot' or 'default'.")
+    for layer in module.modules():
+        if isinstance(layer, (nn.Linear, nn.Conv2d)):
+            if weight_init == "truncated_normal":
+                nn.init.trunc_normal_(layer.weight, std=init_std, a=-2 * init_std, b=2 * init_std)
+            else:
+                nn.init.xavier_uniform_(layer.weight)
+            if layer.bias is not None:
+                nn.init.zeros_(layer.bias)
+
+
+class GoalConditionedNetwork(nn.Module):
+    """
+    A features extractor followed by an MLP head, evaluated for many goals per state at once.
+
+    With a goal-aware extractor (one that has ``state_features`` and ``combine``) the state part -- a CNN
+    for images -- runs once per state and is reused across goals; any other SB3 extractor gets the full
+    observation dict with the goal replaced, one row per (episode, goal, step).
+
+    :param features_extractor: the SB3 features extractor.
+    :param n_outputs: size of the head's output (actions for logits or Q-values, 1 for a value).
+    :param net_arch: hidden layer sizes of the head.
+    :param activation_fn: activation of the hidden layers.
+    :param time_input: append the (scaled) time step to the features (value and Q networks).
+    """
+
+    def __init__(
+        self,
+        features_extractor: BaseFeaturesExtractor,
+        n_outputs: int,
+        net_arch: list[int],
+        activation_fn: type[nn.Module],
+        time_input: bool = False,
+    ) -> None:
+        super().__init__()
+        self.features_extractor = features_extractor
+        self.time_input = time_input
+        input_dim = features_extractor.features_dim + int(time_input)
+        self.head = nn.Sequential(*create_mlp(input_dim, n_outputs, net_arch, activation_fn))
+
+    @property
+    def goal_aware(self) -> bool:
+        return hasattr(self.features_extractor, "state_features") and hasattr(self.features_extractor, "combine")
+
+    def forward(self, obs: dict[str, th.Tensor], time_steps: th.Tensor | None = None) -> th.Tensor:
+        """
+        :param obs: preprocessed observation dict with a leading batch shape.
+        :param time_steps: scaled time step per row (when ``time_input``).
+        :return: head output ``[..., n_outputs]``.
+        """
+        features = self.features_extractor(obs)
+        return self._head(features, time_steps)
+
+    def _head(self, features: th.Tensor, time_steps: th.Tensor | None) -> th.Tensor:
+        if self.time_input:
+            assert time_steps is not None, "This network takes the time step as input."
+            time_steps = time_steps.to(features.dtype).expand(features.shape[:-1]).unsqueeze(-1)
+            features = th.cat([features, time_steps], dim=-1)
+        return self.head(features)
+
+    def forward_goals(self, obs: dict[str, th.Tensor], goals: th.Tensor, time_steps: th.Tensor | None = None) -> th.Tensor:
+        """
+        Evaluate every state of every episode under every goal of that episode.
+
+        :param obs: preprocessed observation dict, each value ``[E, T, ...]``.
+        :param goals: ``[E, G, D]`` goals per episode (the original goal may be one of them).
+        :param time_steps: ``[T]`` scaled time steps of the states (when ``time_input``).
+        :return: ``[E, G, T, n_outputs]``.
+        """
+        n_episodes, n_steps = obs[STATE_KEY].shape[:2]
+        n_goals = goals.shape[1]
+        if self.goal_aware:
+            state = obs[STATE_KEY].flatten(0, 1)
+            state_features = self.features_extractor.state_features(state)  # type: ignore[operator]
+            state_features = state_features.reshape(n_episodes, 1, n_steps, -1)
+            features = self.features_extractor.combine(state_features, goals.unsqueeze(2))  # type: ignore[operator]
+            features = features.expand(n_episodes, n_goals, n_steps, features.shape[-1])
+        else:
+            expanded = {}
+            for key, value in obs.items():
+                value = value.unsqueeze(1).expand(n_episodes, n_goals, *value.shape[1:])
+                if key == GOAL_KEY:
+                    value = goals.unsqueeze(2).expand(n_episodes, n_goals, n_steps, goals.shape[-1])
+                expanded[key] = value.reshape(n_episodes * n_goals * n_steps, *value.shape[3:])
+            features = self.features_extractor(expanded).reshape(n_episodes, n_goals, n_steps, -1)
+        if time_steps is not None:
+            time_steps = time_steps.reshape(1, 1, n_steps)
+        return self._head(features, time_steps)
+
+
+class GoalConditionedPolicy(BasePolicy):
+    """
+    Softmax policy ``pi(a | s, g)`` with an optional goal-conditional critic of ``(state, goal, time step)``.
+
+    The critic is either a state-value network (``critic="value"``, one output) or an action-value network
+    (``critic="q"``, one output per action). It has its own features extractor and its own Adam optimiser
+    (``critic_optimizer``) with ``critic_learning_rate``.
+
+    :param observation_space: Dict observation space (GoalEnv convention).
+    :param action_space: Discrete action space.
+    :param lr_schedule: learning-rate schedule of the policy.
+    :param net_arch: hidden layers of the policy head (default ``[256, 256]``).
+    :param activation_fn: activation of the hidden layers (default tanh).
+    :param weight_init: ``"truncated_normal"`` (thesis, grid and bit flipping), ``"glorot"`` (FetchPush,
+        Ms. Pac-man) or ``"default"``.
+    :param init_std: std of the truncated normal initialisation.
+    :param features_extractor_class: extractor of (state, goal); a goal-aware one is reused across goals.
+    :param features_extractor_kwargs: its keyword arguments.
+    :param normalize_images: divide uint8 images by 255 before the extractor.
+    :param optimizer_class: optimiser of the policy and the critic.
+    :param optimizer_kwargs: its keyword arguments.
+    :param critic: ``None``, ``"value"`` or ``"q"``.
+    :param critic_net_arch: hidden layers of the critic head (default: the policy's).
+    :param critic_learning_rate: learning rate of the critic's optimiser.
+    :param time_scale: the critic sees the 1-based time step times ``time_scale`` (1: raw, as the original
+        code; ``1 / horizon``: normalised).
+    :param use_sde: unused (SB3 compatibility).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.Discrete,
+        lr_schedule: Schedule,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.Tanh,
+        weight_init: str = "truncated_normal",
+        init_std: float = 0.01,
+        features_extractor_class: type[BaseFeaturesExtractor] = GoalMlpExtractor,
+        features_extractor_kwargs: dict[str, Any] | None = None,
+        normalize_images: bool = True,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+        critic: str | None = None,
+        critic_net_arch: list[int] | None = None,
+        critic_learning_rate: float = 1e-3,
+        time_scale: float = 1.0,
+        use_sde: bool = False,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor_class,
+            features_extractor_kwargs or {},
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            normalize_images=normalize_images,
+        )
+        if critic not in (None, "value", "q"):
+            raise ValueError(f"Unknown critic {critic!r}: use None, 'value' or 'q'.")
+        self.net_arch = [256, 256] if net_arch is None else list(net_arch)
+        self.critic_net_arch = self.net_arch if critic_net_arch is None else list(critic_net_arch)
+        self.activation_fn = activation_fn
+        self.weight_init = weight_init
+        self.init_std = init_std
+        self.critic_kind = critic
+        self.critic_learning_rate = critic_learning_rate
+        self.time_scale = time_scale
+        n_actions = int(action_space.n)
+
+        self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_actions, self.net_arch, activation_fn)
+        init_weights(self.actor, weight_init, init_std)
+        self.optimizer = self.optimizer_class(self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+
+        self.critic: GoalConditionedNetwork | None = None
+        self.critic_optimizer: th.optim.Optimizer | None = None
+        if critic is not None:
+            n_outputs = 1 if critic == "value" else n_actions
+            self.critic = GoalConditionedNetwork(
+                self.make_features_extractor(), n_outputs, self.critic_net_arch, activation_fn, time_input=True
+            )
+            init_weights(self.critic, weight_init, init_std)
+            self.critic_optimizer = self.optimizer_class(
+                self.critic.parameters(), lr=critic_learning_rate, **self.optimizer_kwargs
+            )
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            net_arch=self.net_arch,
+            activation_fn=self.activation_fn,
+            weight_init=self.weight_init,
+            init_std=self.init_std,
+            features_extractor_class=self.features_extractor_class,
+            features_extractor_kwargs=self.features_extractor_kwargs,
+            critic=self.critic_kind,
+            critic_net_arch=self.critic_net_arch,
+            critic_learning_rate=self.critic_learning_rate,
+            time_scale=self.time_scale,
+        )
+        return data
+
+    def preprocess(self, obs: PyTorchObs) -> dict[str, th.Tensor]:
+        """Normalise images and one-hot discrete parts, as SB3 extractors expect."""
+        return preprocess_obs(obs, self.observation_space, normalize_images=self.normalize_images)  # type: ignore[return-value]
+
+    def logits(self, obs: PyTorchObs) -> th.Tensor:
+        """Action logits of raw (unprocessed) observations with a leading batch dimension."""
+        return self.actor(self.preprocess(obs))
+
+    def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        """Sample (or take the most probable) action for each observation of the batch."""
+        logits = self.logits(obs)
+        if deterministic:
+            return logits.argmax(dim=-1)
+        return th.distributions.Categorical(logits=logits).sample()
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self(observation, deterministic)
+
+    def goal_log_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """
+        ``log pi(a_t | s_t, g)`` for every episode, goal and step in one forward.
+
+        :param obs: raw observation dict, each value ``[E, T, ...]`` (the states before each action).
+        :param goals: ``[E, G, D]``.
+        :param actions: ``[E, T]`` action indices.
+        :return: ``[E, G, T]``.
+        """
+        logits = self.actor.forward_goals(self.preprocess(obs), goals)
+        log_probs = th.log_softmax(logits, dim=-1)
+        index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
+        return log_probs.gather(-1, index).squeeze(-1)
+
+    def goal_action_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
+        """
+        ``pi(. | s_t, g)`` for every episode, goal and step.
+
+        :param obs: raw observation dict, each value ``[E, T, ...]``.
+        :param goals: ``[E, G, D]``.
+        :return: ``[E, G, T, n_actions]``.
+        """
+        return th.softmax(self.actor.forward_goals(self.preprocess(obs), goals), dim=-1)
+
+    def critic_values(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
+        """
+        Critic outputs for every episode, goal and state; state ``s_t`` (0-based) sees time step ``t + 1``.
+
+        :param obs: raw observation dict, each value ``[E, T, ...]``.
+        :param goals: ``[E, G, D]``.
+        :return: ``[E, G, T, n_outputs]``.
+        """
+        assert self.critic is not None, "This policy has no critic."
+        n_steps = obs[STATE_KEY].shape[1]
+        time_steps = th.arange(1, n_steps + 1, device=self.device, dtype=th.float32) * self.time_scale
+        return self.critic.forward_goals(self.preprocess(obs), goals, time_steps)
+
+
+class CnnGoalConditionedPolicy(GoalConditionedPolicy):
+    """:class:`GoalConditionedPolicy` with the thesis CNN (goal joined after the conv layers) and Glorot init."""
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.Discrete,
+        lr_schedule: Schedule,
+        net_arch: list[int] | None = None,
+        weight_init: str = "glorot",
+        features_extractor_class: type[BaseFeaturesExtractor] = GoalCnnExtractor,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            lr_schedule,
+            net_arch=[] if net_arch is None else net_arch,
+            weight_init=weight_init,
+            features_extractor_class=features_extractor_class,
+            **kwargs,
+        )
+
+
+MlpPolicy = GoalConditionedPolicy
+MultiInputPolicy = GoalConditionedPolicy
+CnnPolicy = CnnGoalConditionedPolicy

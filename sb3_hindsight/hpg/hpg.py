@@ -1,0 +1,145 @@
+"""HPG (weighted per-decision hindsight policy gradient) and GCPG (goal-conditional policy gradient)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch as th
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_hindsight.common import hindsight
+from sb3_hindsight.common.base import HindsightAlgorithm
+from sb3_hindsight.common.episode_buffer import HindsightData
+from sb3_hindsight.common.policies import GoalConditionedPolicy
+
+
+class _PolicyGradient(HindsightAlgorithm):
+    """Shared wiring of the policy-gradient family: an optional value baseline of (state, goal, time step)."""
+
+    def __init__(
+        self,
+        policy: str | type[GoalConditionedPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 5e-4,
+        batch_size: int = 2,
+        baseline: bool = False,
+        baseline_learning_rate: float = 5e-4,
+        **kwargs: Any,
+    ) -> None:
+        self.baseline = baseline
+        self.baseline_learning_rate = baseline_learning_rate
+        super().__init__(policy, env, learning_rate=learning_rate, batch_size=batch_size, critic_learning_rate=baseline_learning_rate, **kwargs)
+
+    def _critic_kind(self) -> str | None:
+        return "value" if self.baseline else None
+
+    def _fit_baseline(self, data: HindsightData) -> float:
+        """One Adam step of the value baseline on the original goals, TD(0) target ``r + V(s')`` (as the original code)."""
+        assert self.policy.critic_optimizer is not None
+        values = self.policy.critic_values(data.observations, data.desired_goals.unsqueeze(1))[:, 0, :, 0]
+        targets = hindsight.td_targets(data.rewards, values[:, 1:], data.action_mask)
+        mask = data.action_mask.to(values.dtype)
+        loss = (((values[:, :-1] - targets) * mask) ** 2).sum() / mask.sum().clamp(min=1.0)
+        return self._step(loss, self.policy.critic_optimizer, "baseline loss")
+
+
+class HPG(_PolicyGradient):
+    """
+    Hindsight policy gradient (Rauber et al., 2019; thesis section 3.2), with an optional value baseline (HPG+B).
+
+    Every episode of a batch is evaluated on every hindsight goal (the goals achieved in the batch); the
+    reward that follows each action is weighted by the per-decision importance ratio of the goal against
+    the goal the episode pursued, normalised over the batch's episodes (eq. 3.6). ``baseline=True``
+    subtracts ``w * b(s_t, g, t)`` (eq. 3.4-3.5), with ``b`` fit on the original goals by TD(0).
+
+    :param policy: policy alias or class.
+    :param env: GoalEnv (VecEnv, env or env id).
+    :param learning_rate: policy learning rate.
+    :param batch_size: episodes per training step.
+    :param baseline: use a value baseline (HPG+B).
+    :param baseline_learning_rate: learning rate of the baseline.
+    :param max_active_goals: hindsight goals sampled per episode (``None``: all achieved goals of the batch).
+    :param weighted: weighted importance sampling (normalise over episodes); ``False``: ordinary.
+    :param per_decision: per-decision ratios (eq. 3.2/3.6); ``False``: whole-trajectory ratios (eq. 3.1).
+    :param importance_weights: ``False`` gives the thesis ablation without importance weights.
+    :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
+    """
+
+    def __init__(
+        self,
+        policy: str | type[GoalConditionedPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 5e-4,
+        batch_size: int = 2,
+        baseline: bool = False,
+        baseline_learning_rate: float = 5e-4,
+        max_active_goals: int | None = None,
+        weighted: bool = True,
+        per_decision: bool = True,
+        importance_weights: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        self.weighted = weighted
+        self.per_decision = per_decision
+        self.importance_weights = importance_weights
+        super().__init__(
+            policy,
+            env,
+            learning_rate=learning_rate,
+            batch_size=batch_size,
+            baseline=baseline,
+            baseline_learning_rate=baseline_learning_rate,
+            max_active_goals=max_active_goals,
+            **kwargs,
+        )
+
+    def _update(self, data: HindsightData) -> dict[str, float]:
+        n_episodes, n_goals = data.actions.shape[0], data.goals.shape[0]
+        goals = th.cat([data.goals.unsqueeze(0).expand(n_episodes, -1, -1), data.desired_goals.unsqueeze(1)], dim=1)
+        all_log_probs = self.policy.goal_log_probs(data.states, goals, data.actions)
+        log_probs, original_log_probs = all_log_probs[:, :n_goals], all_log_probs[:, n_goals]
+        weights = hindsight.hindsight_weights(
+            log_probs, original_log_probs, data.action_mask, self.weighted, self.per_decision, self.importance_weights
+        )
+        stats = {}
+        values = None
+        if self.baseline:
+            with th.no_grad():
+                values = self.policy.critic_values(data.states, goals[:, :n_goals])[..., 0]
+            stats["baseline_loss"] = self._fit_baseline(data)
+        returns = hindsight.hpg_return_term(weights, data.goal_rewards, data.goal_alive, values)
+        loss = hindsight.policy_gradient_loss(log_probs, returns, data.goal_alive)
+        stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
+        stats["effective_sample_size"] = float(hindsight.effective_sample_size(weights, data.action_mask))
+        return stats
+
+
+class GCPG(_PolicyGradient):
+    """
+    Goal-conditional policy gradient (thesis eq. 2.43), optionally with a value baseline (GCPG+B, eq. 2.44).
+
+    The same estimator as :class:`HPG` without hindsight: only the goal each episode pursued.
+
+    :param policy: policy alias or class.
+    :param env: GoalEnv (VecEnv, env or env id).
+    :param learning_rate: policy learning rate.
+    :param batch_size: episodes per training step.
+    :param baseline: use a value baseline (GCPG+B).
+    :param baseline_learning_rate: learning rate of the baseline.
+    :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
+    """
+
+    hindsight = False
+
+    def _update(self, data: HindsightData) -> dict[str, float]:
+        log_probs = self.policy.goal_log_probs(data.states, data.desired_goals.unsqueeze(1), data.actions)[:, 0]
+        stats = {}
+        values = None
+        if self.baseline:
+            with th.no_grad():
+                values = self.policy.critic_values(data.states, data.desired_goals.unsqueeze(1))[:, 0, :, 0]
+            stats["baseline_loss"] = self._fit_baseline(data)
+        returns = hindsight.gcpg_return_term(data.rewards, data.action_mask, values)
+        loss = hindsight.policy_gradient_loss(log_probs, returns, data.action_mask)
+        stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
+        return stats
