@@ -122,17 +122,17 @@ def test_save_load_round_trip(kwargs, tmp_path):
         assert loaded.policy.critic_optimizer.state_dict()["state"]  # the baseline's Adam moments survive
 
 
-@pytest.mark.parametrize("kwargs", [{}, {"baseline": True}])
-def test_resumed_training_repeats_uninterrupted_run(kwargs, tmp_path):
+@pytest.mark.parametrize("kwargs,n_envs", [({}, 1), ({"baseline": True}, 1), ({}, 3)])
+def test_resumed_training_repeats_uninterrupted_run(kwargs, n_envs, tmp_path):
     def make():
-        return HPG("MultiInputPolicy", BITS8, seed=3, device="cpu", policy_kwargs=SMALL, **kwargs)
+        return HPG("MultiInputPolicy", BITS8, n_envs=n_envs, seed=3, device="cpu", policy_kwargs=SMALL, **kwargs)
 
     uninterrupted = make().learn(150)
     uninterrupted.learn(150, reset_num_timesteps=False)
 
     first = make().learn(150)
     first.save(tmp_path / "mid.zip")
-    resumed = HPG.load(tmp_path / "mid.zip", env=make_goal_vec_env(BITS8, n_envs=1, seed=3), device="cpu")
+    resumed = HPG.load(tmp_path / "mid.zip", env=make_goal_vec_env(BITS8, n_envs=n_envs, seed=3), device="cpu")
     resumed.learn(150, reset_num_timesteps=False)
     assert resumed.num_timesteps == uninterrupted.num_timesteps
     np.testing.assert_array_equal(parameters(resumed), parameters(uninterrupted))

@@ -137,14 +137,15 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         check_goal_env(self.observation_space, self.env)
         self._setup_lr_schedule()
         self.set_random_seed(self.seed)
-        self._goal_rng = np.random.default_rng(self.seed)
+        if not hasattr(self, "_goal_rng"):  # a loaded model keeps its saved generator and update count
+            self._goal_rng = np.random.default_rng(self.seed)
+            self._n_updates = 0
         policy_kwargs = dict(self.policy_kwargs)
         policy_kwargs.setdefault("critic", self._critic_kind())
         policy_kwargs.setdefault("critic_learning_rate", self.critic_learning_rate)
         self.policy = self.policy_class(self.observation_space, self.action_space, self.lr_schedule, **policy_kwargs)
         self.policy = self.policy.to(self.device)
         self.rollout_buffer = EpisodeBuffer(self.batch_size, self.observation_space, self.n_envs)  # type: ignore[arg-type]
-        self._n_updates = 0
         if self.env is not None:
             self._bind_goal_env(self.env)
 
@@ -179,12 +180,11 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         tb_log_name: str = "run",
         progress_bar: bool = False,
     ) -> tuple[int, BaseCallback]:
-        resumed = not reset_num_timesteps and self._last_obs is not None
-        total_timesteps, callback = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
-        if resumed:
+        if not reset_num_timesteps:
             self._restore_training_state()
-        else:
+        if reset_num_timesteps or self._last_obs is None:  # the env is about to be reset
             self.rollout_buffer.reset_running()
+        total_timesteps, callback = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
         self._reward_offset_value = self._resolve_reward_offset()
         if self._compute_terminated is None:
             self._compute_terminated = self._terminated_from_reward
@@ -212,7 +212,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self.policy.set_training_mode(False)
         callback.on_rollout_start()
         while not rollout_buffer.full:
-            with th.no_grad():
+            with th.inference_mode():
                 actions = self.policy(obs_as_tensor(self._last_obs, self.device)).cpu().numpy()  # type: ignore[arg-type]
             new_obs, rewards, dones, infos = env.step(actions)
             self.num_timesteps += env.num_envs
@@ -296,6 +296,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             "torch": th.get_rng_state(),
             "numpy": np.random.get_state(),
             "env": self.env.get_state() if self.env is not None and hasattr(self.env, "get_state") else None,
+            "last_obs": self._last_obs,
+            "buffer": self.rollout_buffer,  # episodes in progress belong with the env state
         }
         try:
             super().save(path, exclude, include)
@@ -310,10 +312,12 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         np.random.set_state(state["numpy"])
         if state["env"] is not None and self.env is not None and hasattr(self.env, "set_state"):
             self.env.set_state(state["env"])
+            self._last_obs = state["last_obs"]
+            self.rollout_buffer = state["buffer"]
         elif self.env is not None:
             warnings.warn(
-                "The env cannot restore its saved state (no get_state/set_state): training continues from the saved "
-                "observation, but the run will not repeat an uninterrupted one exactly.",
+                "The env cannot restore its saved state (no get_state/set_state): training continues with freshly "
+                "reset episodes, so the run will not repeat an uninterrupted one exactly.",
                 stacklevel=3,
             )
         del self._training_state

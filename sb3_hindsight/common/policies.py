@@ -235,7 +235,8 @@ class GoalConditionedPolicy(BasePolicy):
         logits = self.logits(obs)
         if deterministic:
             return logits.argmax(dim=-1)
-        return th.distributions.Categorical(logits=logits).sample()
+        # Same distribution as torch.distributions.Categorical(logits).sample(), without its validation overhead.
+        return th.multinomial(th.softmax(logits, dim=-1), 1).squeeze(-1)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         return self(observation, deterministic)
