@@ -9,7 +9,8 @@ Dynamics
 
 Goals
     The screen is partitioned into a 14 x 19 grid (:func:`ram_to_cell`). The achieved goal is the cell that
-    holds Ms. Pac-man, read every step from RAM (player x / y bytes :data:`RAM_PLAYER_X` / :data:`RAM_PLAYER_Y`).
+    holds Ms. Pac-man, read every step from RAM (player x / y bytes :data:`RAM_PLAYER_X` / :data:`RAM_PLAYER_Y`;
+    the sprite's screen centre is about ``(x - 8.5, y + 5.5)``, checked against the screen in the tests).
     Desired goals are drawn uniformly from the reachable cells (:data:`REACHABLE_CELLS`, 160 cells) other than
     the initial one (:data:`INITIAL_CELL`): 159 goals.
 
@@ -26,17 +27,17 @@ Observation
     is taken at frame ``4k`` (0, 4, 8, 12) of the 13-frame step as the per-channel maximum of that frame and the
     one before it, converted to grayscale (ITU-R 601 luma), cropped to the maze (rows 2-169, columns 2-157 of the
     210 x 160 screen, as the original code) and resized to 84 x 84 by area averaging (:func:`preprocess_frame`).
-    The resize is exact integer arithmetic in numpy (no OpenCV / PIL, no BLAS), so observations are bit-identical on every
-    machine. One stored observation is 28,224 bytes.
+    The resize is exact integer arithmetic in numpy (no OpenCV / PIL, no BLAS), so observations are
+    bit-identical on every machine. One stored observation is 28,224 bytes.
 
 Reachable cells
     :data:`REACHABLE_CELLS` is a committed table computed by :func:`find_reachable_cells` (script
     ``benchmarks/build_ms_pacman_cells.py``): a breadth-first search over emulator states from the post-start-up
-    state, trying every action and keeping the states whose player position is new, with the ghosts parked in
-    their pen (RAM writes, search only) so that no branch dies. The search at 2-frame granularity (every player
-    position) and the one at the env's 13-frame steps give the same 160 cells, all within 17 steps of the start,
-    and the table equals the ``is_valid_goal`` table of the original HPG code. ``tests/test_ms_pacman.py`` reruns
-    the fast search and checks it against the table.
+    state, trying every action and keeping the states whose (player position, direction byte, frame parity) is
+    new, with the ghosts parked in their pen (RAM writes, search only) so that no branch dies. The search at
+    2-frame granularity (every player position) and the one at the env's 13-frame steps give the same 160
+    cells, all within 17 steps of the start, and the table equals the ``is_valid_goal`` table of the original
+    HPG code. ``tests/test_ms_pacman.py`` reruns the fast search and checks it against the table.
 
 Requires the optional dependency ``ale-py >= 0.12`` (ships the ROM; ``pip install sb3_hindsight[atari]``),
 imported only when the env is built.

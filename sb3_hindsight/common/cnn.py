@@ -1,0 +1,143 @@
+"""Goal-aware features extractors: the state part runs once per state and is reused across goals.
+
+Both extractors split the (state, goal) input of a policy or value network in two:
+
+- ``state_features(observation)``: everything that depends on the state only (the conv stack for images,
+  a flatten for vectors), computed once per state;
+- ``combine(state_features, desired_goal)``: joins the goal, broadcasting over leading dimensions, so one call
+  evaluates every state under every goal (e.g. ``[E, 1, T, F]`` with ``[E, G, 1, D]`` gives ``[E, G, T, out]``).
+
+``forward(obs)`` is ``combine(state_features(obs["observation"]), obs["desired_goal"])``. The ``achieved_goal``
+is ignored: the networks' input is (state, goal). Extractors receive observations preprocessed by SB3 (uint8
+images already divided by 255); a raw uint8 image is divided by 255 here.
+"""
+
+from __future__ import annotations
+
+import torch as th
+import torch.nn.functional as F
+from gymnasium import spaces
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+from torch import nn
+
+
+def _flat_dim(space: spaces.Space) -> int:
+    return int(spaces.flatdim(space))
+
+
+def _join_shapes(state_features: th.Tensor, desired_goal: th.Tensor) -> tuple[int, ...]:
+    return tuple(th.broadcast_shapes(state_features.shape[:-1], desired_goal.shape[:-1]))
+
+
+class GoalMlpExtractor(BaseFeaturesExtractor):
+    """
+    ``concat(flatten(observation), desired_goal)`` for vector envs (no layers: the policy's MLP follows).
+
+    :param observation_space: GoalEnv ``spaces.Dict`` observation space.
+    """
+
+    def __init__(self, observation_space: spaces.Dict) -> None:
+        state_dim = _flat_dim(observation_space["observation"])
+        goal_dim = _flat_dim(observation_space["desired_goal"])
+        super().__init__(observation_space, features_dim=state_dim + goal_dim)
+        self.state_dim, self.goal_dim = state_dim, goal_dim
+        self._state_ndim = len(observation_space["observation"].shape)
+
+    def state_features(self, observation: th.Tensor) -> th.Tensor:
+        """
+        :param observation: ``[*batch, *observation_shape]``.
+        :return: ``[*batch, state_dim]`` float.
+        """
+        batch_shape = observation.shape[: observation.dim() - self._state_ndim]
+        return observation.reshape(*batch_shape, self.state_dim).float()
+
+    def combine(self, state_features: th.Tensor, desired_goal: th.Tensor) -> th.Tensor:
+        """
+        :param state_features: ``[*batch_s, state_dim]``.
+        :param desired_goal: ``[*batch_g, goal_dim]``, ``batch_g`` broadcastable with ``batch_s``.
+        :return: ``[*broadcast(batch_s, batch_g), state_dim + goal_dim]``.
+        """
+        shape = _join_shapes(state_features, desired_goal)
+        return th.cat([state_features.expand(*shape, -1), desired_goal.to(state_features.dtype).expand(*shape, -1)], dim=-1)
+
+    def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
+        """
+        :param observations: preprocessed observation dict, batch ``[N]``.
+        :return: ``[N, features_dim]``.
+        """
+        return self.combine(self.state_features(observations["observation"]), observations["desired_goal"].flatten(1))
+
+
+class GoalCnnExtractor(BaseFeaturesExtractor):
+    """
+    The thesis CNN (4.2.3, Ms. Pac-man): conv 32@8x8/4, 64@4x4/2, 64@3x3/1 on the image; its flattened output
+    joined with the goal goes through three dense layers of ``features_dim`` (256) units. Tanh everywhere;
+    Glorot (variance scaling, fan-avg, uniform) weights and zero biases, as the original code.
+
+    The first dense layer is applied to (state, goal) as ``W_s s + W_g g + b`` (the same affine map as on the
+    concatenation, with ``W = [W_s | W_g]``), so the large state part is multiplied once per state rather than
+    once per (state, goal) pair.
+
+    :param observation_space: GoalEnv ``spaces.Dict`` whose ``observation`` is a channel-first image Box.
+    :param features_dim: width of the three dense layers (the extractor's output size).
+    """
+
+    def __init__(self, observation_space: spaces.Dict, features_dim: int = 256) -> None:
+        super().__init__(observation_space, features_dim)
+        image_shape = observation_space["observation"].shape
+        if len(image_shape) != 3:
+            raise ValueError(f"GoalCnnExtractor needs a channel-first image observation, got shape {image_shape}")
+        self.image_shape = tuple(int(d) for d in image_shape)
+        self.cnn = nn.Sequential(
+            nn.Conv2d(self.image_shape[0], 32, kernel_size=8, stride=4),
+            nn.Tanh(),
+            nn.Conv2d(32, 64, kernel_size=4, stride=2),
+            nn.Tanh(),
+            nn.Conv2d(64, 64, kernel_size=3, stride=1),
+            nn.Tanh(),
+            nn.Flatten(),
+        )
+        with th.no_grad():
+            self.n_flatten = int(self.cnn(th.zeros(1, *self.image_shape)).shape[1])
+        self.goal_dim = _flat_dim(observation_space["desired_goal"])
+        self.joint = nn.Linear(self.n_flatten + self.goal_dim, features_dim)
+        self.dense = nn.Sequential(
+            nn.Linear(features_dim, features_dim), nn.Tanh(), nn.Linear(features_dim, features_dim), nn.Tanh()
+        )
+        for module in self.modules():
+            if isinstance(module, (nn.Conv2d, nn.Linear)):
+                nn.init.xavier_uniform_(module.weight)
+                nn.init.zeros_(module.bias)
+
+    def state_features(self, observation: th.Tensor) -> th.Tensor:
+        """
+        Flattened output of the last conv layer.
+
+        :param observation: ``[*batch, C, H, W]`` images, float in ``[0, 1]`` (uint8 is divided by 255).
+        :return: ``[*batch, n_flatten]``.
+        """
+        if observation.dtype == th.uint8:
+            observation = observation.float() / 255.0
+        batch_shape = observation.shape[:-3]
+        features = self.cnn(observation.reshape(-1, *self.image_shape).float())
+        return features.reshape(*batch_shape, self.n_flatten)
+
+    def combine(self, state_features: th.Tensor, desired_goal: th.Tensor) -> th.Tensor:
+        """
+        Join the goal with the conv features and apply the three dense layers.
+
+        :param state_features: ``[*batch_s, n_flatten]`` from :meth:`state_features`.
+        :param desired_goal: ``[*batch_g, goal_dim]``, ``batch_g`` broadcastable with ``batch_s``.
+        :return: ``[*broadcast(batch_s, batch_g), features_dim]``.
+        """
+        weight = self.joint.weight
+        state_part = F.linear(state_features, weight[:, : self.n_flatten], self.joint.bias)
+        goal_part = F.linear(desired_goal.to(state_part.dtype), weight[:, self.n_flatten :])
+        return self.dense(th.tanh(state_part + goal_part))
+
+    def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
+        """
+        :param observations: preprocessed observation dict, batch ``[N]``.
+        :return: ``[N, features_dim]``.
+        """
+        return self.combine(self.state_features(observations["observation"]), observations["desired_goal"].flatten(1))
