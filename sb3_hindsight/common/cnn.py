@@ -26,7 +26,10 @@ def _flat_dim(space: spaces.Space) -> int:
 
 
 def _join_shapes(state_features: th.Tensor, desired_goal: th.Tensor) -> tuple[int, ...]:
-    return tuple(th.broadcast_shapes(state_features.shape[:-1], desired_goal.shape[:-1]))
+    state_batch, goal_batch = state_features.shape[:-1], desired_goal.shape[:-1]
+    if state_batch == goal_batch:  # the per-step rollout case: skip the (slow) general broadcast
+        return tuple(state_batch)
+    return tuple(th.broadcast_shapes(state_batch, goal_batch))
 
 
 class GoalMlpExtractor(BaseFeaturesExtractor):

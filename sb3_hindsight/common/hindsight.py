@@ -220,3 +220,133 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
     if not bool(valid.any()):
         return weights.new_zeros(())
     return (total[valid] ** 2 / squares[valid]).mean()
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Actor-critics: HAC (thesis 3.3) and HAHC (thesis 3.4)
+#
+# Values are indexed by state: ``values[..., t]`` is ``V(s_t, g, t)`` for ``t = 0 .. T`` (``T + 1`` slots, the last
+# one the state after the final action), while rewards and masks are indexed by action as above.
+# ---------------------------------------------------------------------------------------------------------------
+def td_advantages(rewards: th.Tensor, values: th.Tensor, alive: th.Tensor) -> th.Tensor:
+    """
+    The one-step advantage estimate ``r_{t+1}(g) + V(s_{t+1}, g, t+1) - V(s_t, g, t)`` of eq. 3.9.
+
+    ``V(s_{t+1})`` is 0 when the relabelled episode ended with ``a_t`` (the goal was achieved) or ``s_{t+1}`` is
+    the episode's last state (see :func:`td_targets`).
+
+    :param rewards: ``[..., T]`` reward after each action.
+    :param values: ``[..., T + 1]`` state values ``V(s_0) .. V(s_T)`` (no gradient flows).
+    :param alive: ``[..., T]`` actions of the (relabelled) episode.
+    :return: ``[..., T]`` (zero where not alive).
+    """
+    values = values.detach()
+    return td_targets(rewards, values[..., 1:], alive) - values[..., :-1] * alive
+
+
+def hac_advantage_term(weights: th.Tensor, advantages: th.Tensor, alive: th.Tensor) -> th.Tensor:
+    """
+    The factor multiplying ``grad log pi(a_t|s_t,g)`` in HAC and HAHC (eq. 3.8-3.9): ``w[i,g,t] * A[i,g,t]``.
+
+    The weight is the per-decision importance weight of the action itself (ratio product over ``a_0 .. a_t``,
+    inclusive), as in :func:`hindsight_weights`.
+
+    :param weights: ``[E, G, T]`` importance weights.
+    :param advantages: ``[E, G, T]`` from :func:`td_advantages`.
+    :param alive: ``[E, G, T]`` actions that belong to the relabelled episode.
+    :return: ``[E, G, T]``.
+    """
+    return weights * advantages.detach() * alive
+
+
+def hindsight_value_targets(
+    log_probs: th.Tensor,
+    original_log_probs: th.Tensor,
+    action_mask: th.Tensor,
+    rewards: th.Tensor,
+    correct_first_action: bool = False,
+) -> th.Tensor:
+    """
+    Monte-Carlo value targets of every hindsight goal by weighted per-decision importance sampling (eq. 3.10).
+
+    Index translation. The thesis is 1-based with rewards on states: from state ``s_t`` the reward ``r(s_k)``,
+    ``k > t``, is weighted by the ratios of ``a_{t+1} .. a_{k-1}``. Here (0-based, reward ``r_{j+1}`` after
+    ``a_j``, stored in ``rewards[..., j]``), thesis ``s_t`` is our ``s_u`` with ``u = t - 1`` and thesis
+    ``r(s_k)`` is our ``rewards[..., j]`` with ``j = k - 2``; the thesis ratios ``a_{t+1} .. a_{k-1}`` become
+    our ``a_{u+1} .. a_j``. So, for state ``s_u`` (``u`` the index of its action ``a_u``)::
+
+        rho[i, g, u, j] = prod_{m = u+1}^{j} pi(a_m|s_m,g) / pi(a_m|s_m,g_i)       (empty product = 1 at j = u)
+        target[i, g, u] = sum_{j >= u} rewards[i, g, j] * rho[i, g, u, j] / mean_{i' : a_j exists} rho[i', g, u, j]
+
+    The normalisation is per reward over the episodes of the batch that have an action ``a_j`` (as HPG's
+    :func:`normalized_weights`; the thesis's denominator, summed over ``k`` too, would divide the return by
+    the number of remaining steps). Dividing by the mean rather than the sum keeps one target per episode, so
+    that on-policy (all ratios 1) the target is the episode's own return-to-go and the regression averages the
+    targets of the episodes that visit a state.
+
+    The thesis's products leave the state's own action ``a_u`` uncorrected, so the target estimates
+    ``sum_a pi(a|s_u,g_i) Q(s_u, a, g)`` rather than ``V(s_u, g)`` for a hindsight goal. ``correct_first_action``
+    starts the products at ``a_u`` instead (``rho = prod_{m=u}^{j}``), whose target estimates ``V(s_u, g)``.
+
+    :param log_probs: ``[E, G, T]`` log-probabilities under the goals.
+    :param original_log_probs: ``[E, T]`` log-probabilities under the original goals.
+    :param action_mask: ``[E, T]`` real actions.
+    :param rewards: ``[E, G, T]`` relabelled rewards (cut after the goal is first achieved).
+    :param correct_first_action: include ``a_u``'s ratio (``V`` target) instead of the thesis's ``a_{u+1}``.
+    :return: ``[E, G, T]`` targets of ``V(s_u, g, u)`` (0 at padded slots); they carry no gradient.
+    """
+    n_episodes, n_goals, horizon = log_probs.shape
+    log_rho_cum = log_ratio_cumsum(log_probs, original_log_probs, action_mask)  # prod over a_0 .. a_j
+    if correct_first_action:
+        start = th.nn.functional.pad(log_rho_cum[..., :-1], (1, 0))  # prod over a_0 .. a_{u-1}
+    else:
+        start = log_rho_cum  # prod over a_0 .. a_u
+    # [E, G, U, J]: log of prod over a_{u+1} .. a_j (or a_u .. a_j); meaningful where j >= u.
+    log_rho = log_rho_cum.unsqueeze(2) - start.unsqueeze(3)
+    weights = normalized_weights(log_rho.reshape(n_episodes, n_goals * horizon, horizon), action_mask)
+    weights = weights.reshape(n_episodes, n_goals, horizon, horizon)
+    n_alive = action_mask.sum(0).to(weights.dtype)  # episodes with an action a_j
+    later = th.ones(horizon, horizon, dtype=th.bool, device=log_probs.device).triu()  # [U, J]: j >= u
+    contributions = weights * n_alive * rewards.unsqueeze(2) * later
+    return contributions.sum(-1).detach() * action_mask.unsqueeze(1)
+
+
+def expected_values(q_values: th.Tensor, probs: th.Tensor) -> th.Tensor:
+    """
+    State values from action values under the policy, ``V(s, g) = sum_a pi(a|s,g) Q(s, a, g)`` (eq. 3.13).
+
+    :param q_values: ``[..., n_actions]``.
+    :param probs: ``[..., n_actions]`` ``pi(. | s, g)`` (no gradient flows into the policy).
+    :return: ``[...]``.
+    """
+    return (probs.detach() * q_values).sum(-1)
+
+
+def expected_sarsa_targets(rewards: th.Tensor, next_q_values: th.Tensor, next_probs: th.Tensor, alive: th.Tensor) -> th.Tensor:
+    """
+    Goal-conditional Expected SARSA targets (eq. 3.12) of ``Q(s_t, a_t, g, t)``.
+
+    ``r_{t+1}(g) + sum_a pi(a|s_{t+1},g) Q(s_{t+1}, a, g, t+1)``, with 0 for the second term when the relabelled
+    episode ended with ``a_t`` or ``s_{t+1}`` is the last state.
+
+    :param rewards: ``[..., T]`` reward after each action.
+    :param next_q_values: ``[..., T, n_actions]`` ``Q(s_{t+1}, ., g)`` (no gradient).
+    :param next_probs: ``[..., T, n_actions]`` ``pi(. | s_{t+1}, g)``.
+    :param alive: ``[..., T]`` actions of the (relabelled) episode.
+    :return: ``[..., T]``.
+    """
+    return td_targets(rewards, expected_values(next_q_values.detach(), next_probs), alive)
+
+
+def critic_regression_loss(predictions: th.Tensor, targets: th.Tensor, mask: th.Tensor) -> th.Tensor:
+    """
+    Mean squared error of a critic over the slots that count.
+
+    :param predictions: any shape (with gradient).
+    :param targets: same shape (no gradient).
+    :param mask: same shape (or broadcastable).
+    :return: scalar loss (0 when nothing counts).
+    """
+    mask = mask.to(predictions.dtype).expand_as(predictions)
+    errors = (predictions - targets.detach()) * mask
+    return (errors**2).sum() / mask.sum().clamp(min=1.0)

@@ -1,0 +1,79 @@
+# HAHC hyperparameters (thesis sections 3.4 and 4.5, Table 4.1), rl-baselines3-zoo format: env id -> settings.
+# critic: "mc" (weighted per-decision Monte-Carlo, HAHC_MC) or "expected_sarsa" (bootstrapped Q, HAHC_B).
+# The thesis searched the critic learning rate over R3 = {1,5} x 10^-{2..7}: --grid critic_learning_rate=R3.
+#
+# Keys:
+#   "<env id>"        batch size 2, definitive runs (the default entry)
+#   "<env id>-bs16"   batch size 16, definitive runs; picked by `--batch-size 16` (or `--variant bs16`)
+#   "<env id>-<name>" any further variant, picked by `--variant <name>`
+# Protocol keys (not model arguments; sb3-hindsight and sb3_hindsight.experiments.zoo turn them into callbacks):
+#   n_batches        training batches (one batch = batch_size whole episodes, then one update)
+#   eval_freq        training batches between greedy evaluations (plus one before training: 101 points)
+#   n_eval_episodes  greedy episodes per evaluation
+# Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
+# max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
+# Learning rates are starting points (5e-4); replace them with the grid-search results
+#   (search: --grid learning_rate=R1 baseline_learning_rate=R1, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}).
+# Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
+#   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
+#   BitFlipping16 bs2: 4000 / 40                       bs16: 1000 / 10
+#   EmptyRoom     bs2: 2500 / 25                       bs16:  800 / 8
+#   FourRooms     bs2: 10000 / 100                     bs16: 3500 / 35
+# Runs: 10 for the search, 20 for definitive results.
+
+common: &common
+  policy: MultiInputPolicy
+  policy_kwargs: "dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')"
+  n_eval_episodes: 256
+  learning_rate: !!float 5e-4
+  critic: mc
+  critic_learning_rate: !!float 5e-4
+  max_active_goals: 8
+
+sb3_hindsight/BitFlipping8-v0: &bitflip8
+  <<: *common
+  batch_size: 2
+  n_batches: 2000
+  eval_freq: 20
+
+sb3_hindsight/BitFlipping8-v0-bs16:
+  <<: *bitflip8
+  batch_size: 16
+  n_batches: 1400
+  eval_freq: 14
+
+sb3_hindsight/BitFlipping16-v0: &bitflip16
+  <<: *common
+  batch_size: 2
+  n_batches: 15000
+  eval_freq: 150
+
+sb3_hindsight/BitFlipping16-v0-bs16:
+  <<: *bitflip16
+  batch_size: 16
+  n_batches: 1000
+  eval_freq: 10
+
+sb3_hindsight/EmptyRoom-v0: &empty
+  <<: *common
+  batch_size: 2
+  n_batches: 2200
+  eval_freq: 22
+
+sb3_hindsight/EmptyRoom-v0-bs16:
+  <<: *empty
+  batch_size: 16
+  n_batches: 200
+  eval_freq: 2
+
+sb3_hindsight/FourRooms-v0: &fourrooms
+  <<: *common
+  batch_size: 2
+  n_batches: 10000
+  eval_freq: 100
+
+sb3_hindsight/FourRooms-v0-bs16:
+  <<: *fourrooms
+  batch_size: 16
+  n_batches: 1700
+  eval_freq: 17
