@@ -11,7 +11,7 @@ import gymnasium as gym  # noqa: E402
 import sb3_hindsight.envs  # noqa: E402, F401  (registers the ids)
 from sb3_hindsight.envs.fetch_push import ACTION_DELTAS, FetchPushDiscreteEnv, newest_fetch_push_id  # noqa: E402
 
-T = 51  # horizon in states: at most 50 actions
+T = 50  # horizon in states (REFERENCE.md, original code): at most 49 actions
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +29,7 @@ def test_spaces_and_base_env(env):
     assert space["achieved_goal"].shape == space["desired_goal"].shape == (3,)
     assert space["desired_goal"].dtype == np.float32
     assert env.action_space.n == 8
-    assert env.max_episode_steps == 50 and env.horizon == T
+    assert env.max_episode_steps == T - 1 and env.horizon == T
     assert env.distance_threshold == pytest.approx(0.05)
     obs, info = env.reset(seed=0)
     assert info == {"is_success": False, "time_step": 0}
@@ -134,7 +134,7 @@ def run_episode(env, seed, actions=None):
 
 def test_truncation_after_50_actions(env):
     achieved, desired, infos, rewards, terminated, truncated = run_episode(env, seed=11)
-    assert len(rewards) == 50 and infos[-1]["time_step"] == 50
+    assert len(rewards) == T - 1 and infos[-1]["time_step"] == T - 1
     assert truncated[-1] and not terminated[-1] and not any(truncated[:-1])
     assert np.all(rewards == 0)
 

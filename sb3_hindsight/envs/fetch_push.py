@@ -7,9 +7,8 @@ state (29-D, as the original HPG code; the thesis text says 28-D). The goal is t
 success is the base env's own distance test (block within ``distance_threshold`` = 0.05 of the target).
 
 Reward rule of the package (``docs/dev_conventions.md``): ``T - j`` on success after ``j`` actions, with
-``T = max_episode_steps + 1`` states (51 by default, at most 50 actions), then termination; 0 otherwise.
-(The original HPG code counts 50 *states*, i.e. at most 49 actions and reward ``50 - j``: pass
-``max_episode_steps=49`` for that.)
+``T = max_episode_steps + 1`` states, then termination; 0 otherwise. The default horizon is T = 50 states (at
+most 49 actions, reward ``50 - j``), as REFERENCE.md and the original HPG code count it.
 
 Requires the optional dependencies ``gymnasium-robotics`` and ``mujoco<3.12`` (``pip install
 sb3_hindsight[robotics]``); they are imported only when the env is built.
@@ -89,7 +88,7 @@ class FetchPushDiscreteEnv(GoalEnv):
 
     def __init__(
         self,
-        max_episode_steps: int = 50,
+        max_episode_steps: int = 49,
         base_env_id: str | None = None,
         base_env_kwargs: dict[str, Any] | None = None,
         render_mode: str | None = None,

@@ -15,8 +15,8 @@ Goals
     the initial one (:data:`INITIAL_CELL`): 159 goals.
 
 Termination
-    On reaching the goal (reward ``T - j``, ``T = max_episode_steps + 1 = 29``), on losing a life, or after
-    ``max_episode_steps = 28`` actions (truncation). A life counts as lost at the capture by a ghost, when the
+    On reaching the goal (reward ``T - j``, ``T = max_episode_steps + 1 = 28``), on losing a life, or after
+    ``max_episode_steps = 27`` actions (truncation; T = 28 states as REFERENCE.md and the original code count it). A life counts as lost at the capture by a ghost, when the
     game enters its death animation (RAM byte :data:`RAM_GAME_PHASE` in :data:`DEATH_PHASE_VALUES`); the lives
     counter itself only drops ~77 frames (6 steps) later, at the end of the animation. With
     ``end_on_capture=False`` the episode ends at that drop instead (as the original HPG code).
@@ -274,7 +274,7 @@ class MsPacmanGoalEnv(GoalEnv):
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 60 / FRAME_SKIP}
 
-    def __init__(self, max_episode_steps: int = 28, end_on_capture: bool = True, render_mode: str | None = None) -> None:
+    def __init__(self, max_episode_steps: int = 27, end_on_capture: bool = True, render_mode: str | None = None) -> None:
         super().__init__(max_episode_steps=max_episode_steps, render_mode=render_mode)
         self.end_on_capture = bool(end_on_capture)
         self.ale = make_ale()
