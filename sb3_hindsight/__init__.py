@@ -3,6 +3,8 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from sb3_hindsight.envs import register_envs
+from sb3_hindsight.hac import HAC
+from sb3_hindsight.hahc import HAHC
 from sb3_hindsight.hpg import GCPG, HPG
 
 try:
@@ -12,6 +14,6 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
 
 register_envs()
 
-ALGOS = {"hpg": HPG, "gcpg": GCPG}
+ALGOS = {"hpg": HPG, "gcpg": GCPG, "hac": HAC, "hahc": HAHC}
 
-__all__ = ["ALGOS", "GCPG", "HPG", "__version__", "register_envs"]
+__all__ = ["ALGOS", "GCPG", "HAC", "HAHC", "HPG", "__version__", "register_envs"]

@@ -91,3 +91,99 @@ def relabel_episode(achieved_goals, goal, length, reward_fn, terminated_fn):
         if not ended and terminated_fn(achieved_goals[t + 1], goal, info):
             ended = True
     return rewards, alive
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Actor-critics (HAC, HAHC). Values are indexed by state: values[i][g][t] = V(s_t), t = 0 .. T.
+# ---------------------------------------------------------------------------------------------------------------
+def weighted_per_decision_weight(log_probs, original_log_probs, lengths, i, g, t):
+    """rho(i,g,t) / sum_j rho(j,g,t) over the episodes j that have an action at t (eq. 3.6)."""
+    own = ratio(log_probs, original_log_probs, i, g, t)
+    total = sum(ratio(log_probs, original_log_probs, j, g, t) for j in range(len(lengths)) if t < lengths[j])
+    return own / total
+
+
+def next_value(values, lengths, alive, i, g, t):
+    """V(s_{t+1}) if the relabelled episode goes on after a_t, else 0."""
+    if t + 1 < lengths[i] and alive[i][g][t + 1]:
+        return values[i][g][t + 1]
+    return 0.0
+
+
+def hac_terms(log_probs, original_log_probs, lengths, rewards, alive, values):
+    """HAC / HAHC actor (eq. 3.8-3.9): w(i,g,t) * (r[t] + V(s_{t+1}) - V(s_t)) for every alive (i, g, t)."""
+    n_episodes, n_goals = len(lengths), len(log_probs[0])
+    terms = np.zeros((n_episodes, n_goals, max(lengths)))
+    for i in range(n_episodes):
+        for g in range(n_goals):
+            for t in range(lengths[i]):
+                if not alive[i][g][t]:
+                    continue
+                advantage = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t) - values[i][g][t]
+                terms[i, g, t] = weighted_per_decision_weight(log_probs, original_log_probs, lengths, i, g, t) * advantage
+    return terms
+
+
+def td_value_targets(lengths, rewards, alive, values):
+    """TD(0) targets r[t] + V(s_{t+1}) (0 after the relabelled episode) for every alive (i, g, t)."""
+    n_episodes, n_goals = len(lengths), len(rewards[0])
+    targets = np.zeros((n_episodes, n_goals, max(lengths)))
+    for i in range(n_episodes):
+        for g in range(n_goals):
+            for t in range(lengths[i]):
+                if alive[i][g][t]:
+                    targets[i, g, t] = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t)
+    return targets
+
+
+def hindsight_value_targets(log_probs, original_log_probs, lengths, rewards, correct_first_action=False):
+    """
+    Eq. 3.10, weighted per-decision importance sampling, 0-based: for state s_u the reward r[j] (after a_j),
+    j >= u, is weighted by prod_{m=u+1}^{j} (thesis) or prod_{m=u}^{j} (correct_first_action) of the ratios,
+    divided by the mean of the same product over the episodes that have an action a_j.
+    """
+    n_episodes, n_goals = len(lengths), len(log_probs[0])
+    targets = np.zeros((n_episodes, n_goals, max(lengths)))
+
+    def product(k, g, first, last):
+        value = 1.0
+        for m in range(first, last + 1):
+            value *= math.exp(log_probs[k][g][m] - original_log_probs[k][m])
+        return value
+
+    for i in range(n_episodes):
+        for g in range(n_goals):
+            for u in range(lengths[i]):
+                first = u if correct_first_action else u + 1
+                total = 0.0
+                for j in range(u, lengths[i]):
+                    others = [product(k, g, first, j) for k in range(n_episodes) if j < lengths[k]]
+                    total += rewards[i][g][j] * product(i, g, first, j) / (sum(others) / len(others))
+                targets[i, g, u] = total
+    return targets
+
+
+def expected_sarsa_targets(lengths, rewards, alive, q_values, probs):
+    """Eq. 3.12: r[t] + sum_a pi(a|s_{t+1},g) Q(s_{t+1},a,g) (0 after the relabelled episode); q/probs by state."""
+    n_episodes, n_goals = len(lengths), len(rewards[0])
+    targets = np.zeros((n_episodes, n_goals, max(lengths)))
+    for i in range(n_episodes):
+        for g in range(n_goals):
+            for t in range(lengths[i]):
+                if not alive[i][g][t]:
+                    continue
+                bootstrap = 0.0
+                if t + 1 < lengths[i] and alive[i][g][t + 1]:
+                    bootstrap = sum(p * q for p, q in zip(probs[i][g][t + 1], q_values[i][g][t + 1], strict=True))
+                targets[i, g, t] = rewards[i][g][t] + bootstrap
+    return targets
+
+
+def masked_mse(predictions, targets, mask):
+    """Mean of (prediction - target)^2 over the slots that count."""
+    total, count = 0.0, 0
+    for index in np.ndindex(*np.shape(mask)):
+        if mask[index]:
+            total += (predictions[index] - targets[index]) ** 2
+            count += 1
+    return total / max(count, 1)

@@ -1,0 +1,119 @@
+"""HAHC: the hindsight actor with a hindsight critic (thesis 3.4)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch as th
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_hindsight.common import hindsight
+from sb3_hindsight.common.episode_buffer import HindsightData
+from sb3_hindsight.common.policies import GoalConditionedPolicy
+from sb3_hindsight.hac.hac import _ActorCritic
+
+
+class HAHC(_ActorCritic):
+    """
+    Hindsight actor hindsight critic (thesis 3.4): the actor of :class:`~sb3_hindsight.HAC`, with a critic that is
+    fit in hindsight on every hindsight goal of the batch as well as on the original goals, by off-policy
+    policy evaluation. Every critic target is computed batched over (episode, goal, step):
+
+    - ``critic="mc"`` (HAHC_MCCRITIC): a state-value critic regressed on weighted per-decision importance
+      sampling estimates of the return (eq. 3.10, see
+      :func:`~sb3_hindsight.common.hindsight.hindsight_value_targets` for the index translation and the
+      normalisation). For the original goals every ratio is 1 and the target is the empirical return.
+    - ``critic="expected_sarsa"`` (HAHC_BCRITIC): an action-value critic ``Q(s, a, g, t)`` (one output per
+      action) trained by goal-conditional Expected SARSA (eq. 3.12), target
+      ``r_{t+1}(g) + sum_a pi(a|s_{t+1},g) Q(s_{t+1}, a, g, t+1)`` (0 after the relabelled episode's last
+      action); the actor's ``V(s, g) = sum_a pi(a|s,g) Q(s, a, g)`` (eq. 3.13).
+
+    The critic sees the 1-based time step of each state, raw by default; ``policy_kwargs=dict(time_scale=1 /
+    horizon)`` feeds it normalised to ``(0, 1]``. Logged as :class:`~sb3_hindsight.HAC` (the explained variance
+    is that of the critic's predictions -- ``V`` or ``Q(s_t, a_t)`` -- against their targets).
+
+    :param policy: policy alias or class.
+    :param env: GoalEnv (VecEnv, env or env id).
+    :param learning_rate: policy learning rate.
+    :param batch_size: episodes per training step.
+    :param critic: ``"mc"`` (Monte-Carlo, importance sampling) or ``"expected_sarsa"`` (bootstrapped).
+    :param critic_learning_rate: learning rate of the critic. The thesis searched it down to ``1e-7`` (range R3);
+        at such rates the critic stays near its initial, almost-zero output and the actor's factor is close to
+        ``w * r_{t+1}(g)``.
+    :param critic_steps: critic Adam steps per batch (default 1, as the thesis).
+    :param max_active_goals: hindsight goals sampled per episode (``None``: all achieved goals of the batch).
+    :param correct_first_action: Monte-Carlo critic only. ``False`` (the thesis's eq. 3.10): the ratios weighting
+        the rewards that follow state ``s_t`` start at ``a_{t+1}``, so ``s_t``'s own action is not corrected and
+        the target estimates ``sum_a pi(a|s_t,g_i) Q(s_t,a,g)``. ``True``: they start at ``a_t``, and the target
+        estimates ``V(s_t, g)`` of the policy itself.
+    :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
+    """
+
+    critic_choices = ("mc", "expected_sarsa")
+    hindsight_critic = True
+
+    def __init__(
+        self,
+        policy: str | type[GoalConditionedPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 5e-4,
+        batch_size: int = 2,
+        critic: str = "mc",
+        critic_learning_rate: float = 5e-4,
+        critic_steps: int = 1,
+        max_active_goals: int | None = None,
+        correct_first_action: bool = False,
+        **kwargs: Any,
+    ) -> None:
+        self.correct_first_action = correct_first_action
+        super().__init__(
+            policy,
+            env,
+            learning_rate=learning_rate,
+            batch_size=batch_size,
+            critic=critic,
+            critic_learning_rate=critic_learning_rate,
+            critic_steps=critic_steps,
+            max_active_goals=max_active_goals,
+            **kwargs,
+        )
+
+    def _critic_kind(self) -> str | None:
+        return "q" if self.critic == "expected_sarsa" else "value"
+
+    def _policy_log_probs(self, data: HindsightData, goals: th.Tensor) -> tuple[th.Tensor, th.Tensor | None]:
+        if self.critic != "expected_sarsa":
+            return super()._policy_log_probs(data, goals)
+        # One forward over every state, the last included: Expected SARSA needs pi(. | s_{t+1}, g).
+        policy = self.policy
+        all_log_probs = th.log_softmax(policy.actor.forward_goals(policy.preprocess(data.observations), goals), dim=-1)
+        actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*all_log_probs.shape[:2], -1, 1)
+        log_probs = all_log_probs[:, :, :-1].gather(-1, actions).squeeze(-1)
+        return log_probs, all_log_probs.detach().exp()
+
+    def _state_values(self, critic_out: th.Tensor, probs: th.Tensor | None) -> th.Tensor:
+        if self.critic != "expected_sarsa":
+            return critic_out[..., 0]
+        assert probs is not None
+        return hindsight.expected_values(critic_out, probs)
+
+    def _critic_loss(
+        self,
+        data: HindsightData,
+        critic_out: th.Tensor,
+        rewards: th.Tensor,
+        alive: th.Tensor,
+        log_probs: th.Tensor,
+        probs: th.Tensor | None,
+    ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        if self.critic == "mc":
+            original_log_probs = log_probs[:, -1]
+            targets = hindsight.hindsight_value_targets(
+                log_probs, original_log_probs, data.action_mask, rewards, self.correct_first_action
+            )
+            return critic_out[:, :, :-1, 0], targets * alive, alive
+        assert probs is not None
+        actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*critic_out.shape[:2], -1, 1)
+        taken = critic_out[:, :, :-1].gather(-1, actions).squeeze(-1)
+        targets = hindsight.expected_sarsa_targets(rewards, critic_out[:, :, 1:].detach(), probs[:, :, 1:], alive)
+        return taken, targets, alive

@@ -1,0 +1,390 @@
+"""HAC and HAHC: the batched actor terms and critic targets against loops, exact values on tiny MDPs, the SB3 surface."""
+
+import copy
+import itertools
+
+import numpy as np
+import pytest
+import torch as th
+
+from sb3_hindsight import ALGOS, HAC, HAHC
+from sb3_hindsight.common import hindsight
+from sb3_hindsight.envs import make_goal_vec_env
+from tests import reference
+
+th.set_num_threads(1)
+BITS = "sb3_hindsight/BitFlipping-v0"
+SMALL = {"net_arch": [32, 32]}
+SETTINGS = [
+    (HAC, {"critic": "mc"}),
+    (HAC, {"critic": "td"}),
+    (HAHC, {"critic": "mc"}),
+    (HAHC, {"critic": "mc", "correct_first_action": True}),
+    (HAHC, {"critic": "expected_sarsa"}),
+]
+IDS = ["hac-mc", "hac-td", "hahc-mc", "hahc-mc-first", "hahc-es"]
+
+
+# --------------------------------------------------------------------------------------------------------------
+# batched functions against the loop references (random batches, uneven episode lengths)
+# --------------------------------------------------------------------------------------------------------------
+def random_batch(seed: int, n_episodes: int = 4, n_goals: int = 3, horizon: int = 5, n_actions: int = 3):
+    rng = np.random.default_rng(seed)
+    lengths = rng.integers(1, horizon + 1, size=n_episodes)
+    lengths[0] = horizon
+    mask = np.arange(horizon)[None] < lengths[:, None]
+    log_probs = np.log(rng.uniform(0.05, 1.0, size=(n_episodes, n_goals, horizon)))
+    original = np.log(rng.uniform(0.05, 1.0, size=(n_episodes, horizon)))
+    first_success = rng.integers(0, horizon + 2, size=(n_episodes, n_goals))
+    steps = np.arange(horizon)
+    alive = mask[:, None] & (steps[None, None] <= first_success[..., None])
+    rewards = np.where(steps[None, None] == first_success[..., None], horizon - steps[None, None], 0.0) * alive
+    rewards = rewards + rng.normal(size=rewards.shape) * alive  # dense rewards exercise every slot
+    values = rng.normal(size=(n_episodes, n_goals, horizon + 1))
+    q_values = rng.normal(size=(n_episodes, n_goals, horizon + 1, n_actions))
+    probs = rng.dirichlet(np.ones(n_actions), size=(n_episodes, n_goals, horizon + 1))
+    return lengths, mask, log_probs, original, rewards, alive, values, q_values, probs
+
+
+def t(array):
+    return th.as_tensor(np.asarray(array))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_hac_actor_terms_match_reference(seed):
+    lengths, mask, log_probs, original, rewards, alive, values, _, _ = random_batch(seed)
+    weights = hindsight.hindsight_weights(t(log_probs), t(original), t(mask))
+    advantages = hindsight.td_advantages(t(rewards), t(values), t(alive))
+    got = hindsight.hac_advantage_term(weights, advantages, t(alive)).numpy()
+    expected = reference.hac_terms(log_probs, original, lengths, rewards, alive, values)
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_td_and_mc_value_targets_match_reference(seed):
+    lengths, mask, _, _, rewards, alive, values, _, _ = random_batch(seed)
+    got = hindsight.td_targets(t(rewards), t(values[..., 1:]), t(alive)).numpy()
+    np.testing.assert_allclose(got, reference.td_value_targets(lengths, rewards, alive, values), rtol=1e-12)
+    original_rewards = rewards[:, 0] * mask
+    got = (hindsight.returns_to_go(t(original_rewards)) * t(mask)).numpy()
+    np.testing.assert_allclose(got, reference.gcpg_terms(lengths, original_rewards), rtol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("correct_first_action", [False, True])
+def test_hindsight_value_targets_match_reference(seed, correct_first_action):
+    lengths, mask, log_probs, original, rewards, _, _, _, _ = random_batch(seed)
+    got = hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), t(rewards), correct_first_action).numpy()
+    expected = reference.hindsight_value_targets(log_probs, original, lengths, rewards, correct_first_action)
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_expected_sarsa_targets_match_reference(seed):
+    lengths, _, _, _, rewards, alive, _, q_values, probs = random_batch(seed)
+    got = hindsight.expected_sarsa_targets(t(rewards), t(q_values[:, :, 1:]), t(probs[:, :, 1:]), t(alive)).numpy()
+    np.testing.assert_allclose(got, reference.expected_sarsa_targets(lengths, rewards, alive, q_values, probs), rtol=1e-12)
+    np.testing.assert_allclose(hindsight.expected_values(t(q_values), t(probs)).numpy(), (q_values * probs).sum(-1))
+
+
+def test_critic_regression_loss_matches_reference():
+    _, _, _, _, rewards, alive, values, _, _ = random_batch(0)
+    predictions = t(values[..., :-1]).requires_grad_()
+    loss = hindsight.critic_regression_loss(predictions, t(rewards), t(alive))
+    assert float(loss.detach()) == pytest.approx(reference.masked_mse(values[..., :-1], rewards, alive), rel=1e-12)
+    loss.backward()
+    assert float(predictions.grad[~t(alive)].abs().max()) == 0.0
+    assert float(hindsight.critic_regression_loss(predictions.detach(), t(rewards), th.zeros_like(t(alive)))) == 0.0
+
+
+def test_on_policy_hindsight_value_targets_are_returns():
+    lengths, mask, _, original, rewards, _, _, _, _ = random_batch(1)
+    on_policy = np.repeat(original[:, None], rewards.shape[1], axis=1)
+    for correct_first_action in (False, True):
+        got = hindsight.hindsight_value_targets(t(on_policy), t(original), t(mask), t(rewards), correct_first_action)
+        np.testing.assert_allclose(got.numpy(), hindsight.returns_to_go(t(rewards)).numpy() * mask[:, None], rtol=1e-12)
+
+
+@pytest.mark.parametrize("scale", [1000.0, -1000.0])
+def test_hindsight_value_targets_finite_for_extreme_ratios(scale):
+    log_probs = th.zeros(3, 2, 4)
+    log_probs[0] = scale
+    mask = th.ones(3, 4, dtype=th.bool)
+    targets = hindsight.hindsight_value_targets(log_probs, th.zeros(3, 4), mask, th.ones(3, 2, 4), True)
+    assert th.isfinite(targets).all()
+    # All the weight goes to (or away from) the first episode: it carries 3x (or 0x) its own rewards.
+    expected_first = 3.0 * 4 if scale > 0 else 0.0
+    assert float(targets[0, :, 0].mean()) == pytest.approx(expected_first, rel=1e-5, abs=1e-5)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# exact values on a tiny tree MDP (deterministic transitions, stochastic goal-conditional policies)
+# --------------------------------------------------------------------------------------------------------------
+N_ACTIONS, HORIZON, N_GOALS = 2, 3, 3
+BEHAVIOUR_CHOICES = [(0.25, 0.75), (0.75, 0.25), (0.5, 0.5)]
+
+
+class TreeMDP:
+    """
+    States are action histories; each non-root state achieves one of ``N_GOALS`` goals; reaching goal ``g`` after
+    ``a_t`` gives ``HORIZON - t`` and ends the relabelled episode; trap states end the episode for every goal.
+    """
+
+    def __init__(self, seed: int, traps: bool) -> None:
+        rng = np.random.default_rng(seed)
+        self.nodes = [n for length in range(HORIZON + 1) for n in itertools.product(range(N_ACTIONS), repeat=length)]
+        self.achieved = {n: int(rng.integers(N_GOALS)) for n in self.nodes if n}
+        depth_two = [n for n in self.nodes if len(n) == 2]
+        n_traps = int(rng.integers(1, len(depth_two))) if traps else 0  # some but not all: uneven lengths
+        self.traps = {depth_two[k] for k in rng.choice(len(depth_two), size=n_traps, replace=False)}
+        inner = [n for n in self.nodes if len(n) < HORIZON]
+        self.pi = {(n, g): rng.dirichlet(np.ones(N_ACTIONS)) for n in inner for g in range(N_GOALS)}
+        self.behaviour = {n: np.array(BEHAVIOUR_CHOICES[rng.integers(3)]) for n in inner}
+
+    def terminal(self, node) -> bool:
+        return len(node) == HORIZON or node in self.traps
+
+    def reward(self, node, goal) -> float:
+        return float(HORIZON - (len(node) - 1)) if self.achieved[node] == goal else 0.0
+
+    def q(self, node, action, goal) -> float:
+        """Exact ``Q^pi(node, action, goal)`` by enumeration."""
+        child = (*node, action)
+        value = self.reward(child, goal)
+        if self.terminal(child) or self.achieved[child] == goal:
+            return value
+        return value + sum(self.pi[child, goal][b] * self.q(child, b, goal) for b in range(N_ACTIONS))
+
+    def v(self, node, goal, policy=None) -> float:
+        probs = self.pi[node, goal] if policy is None else policy
+        return sum(probs[a] * self.q(node, a, goal) for a in range(N_ACTIONS))
+
+    def episodes(self):
+        """Every complete history (a trap or the horizon ends it)."""
+        return [n for n in self.nodes if self.terminal(n) and not any(self.terminal(n[:k]) for k in range(1, len(n)))]
+
+    def batch(self, histories):
+        """Batched tensors of the histories (behaviour = the behaviour policy, goals = every goal)."""
+        n_episodes = len(histories)
+        log_probs = np.zeros((n_episodes, N_GOALS, HORIZON))
+        original = np.zeros((n_episodes, HORIZON))
+        rewards = np.zeros((n_episodes, N_GOALS, HORIZON))
+        alive = np.zeros((n_episodes, N_GOALS, HORIZON), dtype=bool)
+        mask = np.zeros((n_episodes, HORIZON), dtype=bool)
+        for i, history in enumerate(histories):
+            for step, action in enumerate(history):
+                node, child = history[:step], history[: step + 1]
+                mask[i, step] = True
+                original[i, step] = np.log(self.behaviour[node][action])
+                for g in range(N_GOALS):
+                    log_probs[i, g, step] = np.log(self.pi[node, g][action])
+                    alive[i, g, step] = not any(self.achieved[history[: k + 1]] == g for k in range(step))
+                    rewards[i, g, step] = self.reward(child, g) * alive[i, g, step]
+        return log_probs, original, rewards, alive, mask
+
+
+@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("correct_first_action", [False, True])
+def test_mc_hindsight_targets_equal_exact_values_on_the_exact_population(seed, correct_first_action):
+    """
+    A batch that holds every history in proportion to its behaviour probability (multiplicities out of 4^3) is
+    the exact population: the batch's normalisers are exactly 1 and the targets of the episodes through a state
+    average to the exact value of every goal. With ``correct_first_action`` that is ``V^pi(s, g)``; with the
+    thesis's products (from ``a_{t+1}``) it is ``sum_a beta(a|s) Q^pi(s, a, g)``.
+    """
+    mdp = TreeMDP(seed, traps=False)
+    histories = []
+    for history in mdp.episodes():
+        count = np.prod([4 * mdp.behaviour[history[:k]][a] for k, a in enumerate(history)])
+        histories += [history] * int(round(count))
+    assert len(histories) == 4**HORIZON
+    log_probs, original, rewards, alive, mask = mdp.batch(histories)
+    targets = hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), t(rewards), correct_first_action).numpy()
+    checked = 0
+    for node in mdp.nodes:
+        if len(node) == HORIZON:
+            continue
+        through = [i for i, h in enumerate(histories) if h[: len(node)] == node]
+        for g in range(N_GOALS):
+            if not alive[through[0], g, len(node)]:
+                continue  # the relabelled episode ended before this state
+            expected = mdp.v(node, g, policy=None if correct_first_action else mdp.behaviour[node])
+            assert targets[through, g, len(node)].mean() == pytest.approx(expected, rel=1e-9, abs=1e-9)
+            checked += 1
+    assert checked > 10
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_expected_sarsa_fixed_point_is_exact_q(seed):
+    """Iterating the batched Expected SARSA target on a tabular Q converges to Q^pi of every goal (traps included)."""
+    mdp = TreeMDP(seed, traps=True)
+    histories = mdp.episodes()
+    log_probs, original, rewards, alive, mask = mdp.batch(histories)
+    assert len(set(mask.sum(1))) > 1  # uneven episode lengths
+    rng = np.random.default_rng(seed)
+    table = {(n, g): rng.normal(size=N_ACTIONS) for n in mdp.nodes for g in range(N_GOALS)}
+    n_episodes = len(histories)
+    for _ in range(HORIZON + 1):
+        q_values = np.zeros((n_episodes, N_GOALS, HORIZON + 1, N_ACTIONS))
+        probs = np.full((n_episodes, N_GOALS, HORIZON + 1, N_ACTIONS), 1.0 / N_ACTIONS)
+        for i, history in enumerate(histories):
+            for step in range(len(history) + 1):
+                for g in range(N_GOALS):
+                    q_values[i, g, step] = table[history[:step], g]
+                    if (history[:step], g) in mdp.pi:
+                        probs[i, g, step] = mdp.pi[history[:step], g]
+        targets = hindsight.expected_sarsa_targets(t(rewards), t(q_values[:, :, 1:]), t(probs[:, :, 1:]), t(alive)).numpy()
+        for i, history in enumerate(histories):
+            for step, action in enumerate(history):
+                for g in range(N_GOALS):
+                    if alive[i, g, step]:
+                        table[history[:step], g][action] = targets[i, g, step]
+    checked = 0
+    for i, history in enumerate(histories):
+        for step, action in enumerate(history):
+            for g in range(N_GOALS):
+                if alive[i, g, step]:
+                    node = history[:step]
+                    assert table[node, g][action] == pytest.approx(mdp.q(node, action, g), rel=1e-12, abs=1e-12)
+                    checked += 1
+    assert checked > 10
+
+
+# --------------------------------------------------------------------------------------------------------------
+# the algorithms' wiring: one update's losses against the references, from the networks before the update
+# --------------------------------------------------------------------------------------------------------------
+def parameters(model) -> np.ndarray:
+    return th.cat([p.detach().flatten() for p in model.policy.parameters()]).numpy().copy()
+
+
+def make(algo, kwargs, seed=0, **extra):
+    env = make_goal_vec_env(BITS, n_envs=2, seed=seed, env_kwargs={"n_bits": 3})
+    policy_kwargs = {"net_arch": [16], "weight_init": "default"}
+    return algo("MultiInputPolicy", env, batch_size=4, seed=seed, device="cpu", policy_kwargs=policy_kwargs, **kwargs, **extra)
+
+
+def uneven_batch(model):
+    _, callback = model._setup_learn(10**6)
+    for _ in range(50):
+        model.collect_rollouts(model.env, callback, model.rollout_buffer, 1)
+        data = model.prepare_batch()
+        lengths = data.action_mask.sum(1)
+        if int(lengths.min()) < int(lengths.max()) and data.goals.shape[0] > 1:
+            return data
+    raise AssertionError("no uneven batch")
+
+
+def expected_losses(model, policy, data):
+    """The policy and critic losses of one update, from the references and the networks before it."""
+    n_episodes, n_goals = data.actions.shape[0], data.goals.shape[0]
+    goals = th.cat([data.goals.unsqueeze(0).expand(n_episodes, -1, -1), data.desired_goals.unsqueeze(1)], dim=1)
+    with th.no_grad():
+        log_probs = policy.goal_log_probs(data.states, goals, data.actions).double().numpy()
+        out = policy.critic_values(data.observations, goals).double().numpy()
+        probs = policy.goal_action_probs(data.observations, goals).double().numpy()
+    lengths = data.action_mask.sum(1).numpy()
+    mask, actions = data.action_mask.numpy(), data.actions.numpy()
+    goal_rewards, goal_alive = data.goal_rewards.double().numpy(), data.goal_alive.numpy()
+    values = (probs * out).sum(-1) if model.critic == "expected_sarsa" else out[..., 0]
+    terms = reference.hac_terms(log_probs[:, :n_goals], log_probs[:, n_goals], lengths, goal_rewards, goal_alive, values)
+    policy_loss = reference.surrogate_loss(log_probs[:, :n_goals], terms, goal_alive)
+    rewards = np.concatenate([goal_rewards, data.rewards.double().numpy()[:, None]], axis=1)
+    alive = np.concatenate([goal_alive, mask[:, None]], axis=1)
+    if isinstance(model, HAC):
+        predictions, rewards, alive = values[:, n_goals:, :-1], rewards[:, n_goals:], alive[:, n_goals:]
+        if model.critic == "mc":
+            targets = reference.gcpg_terms(lengths, rewards[:, 0])[:, None]
+        else:
+            targets = reference.td_value_targets(lengths, rewards, alive, values[:, n_goals:])
+    elif model.critic == "mc":
+        predictions = values[..., :-1]
+        targets = reference.hindsight_value_targets(
+            log_probs, log_probs[:, n_goals], lengths, rewards, model.correct_first_action
+        )
+    else:
+        predictions = np.take_along_axis(out[:, :, :-1], actions[:, None, :, None].repeat(n_goals + 1, 1), -1)[..., 0]
+        targets = reference.expected_sarsa_targets(lengths, rewards, alive, out, probs)
+    return policy_loss, reference.masked_mse(predictions, targets, alive)
+
+
+@pytest.mark.parametrize("algo,kwargs", SETTINGS, ids=IDS)
+def test_update_losses_match_references(algo, kwargs):
+    model = make(algo, kwargs)
+    losses = {}
+    step = model._step
+
+    def spy(loss, optimizer, name):
+        losses[name] = float(loss)
+        return step(loss, optimizer, name)
+
+    model._step = spy  # type: ignore[method-assign]
+    for _ in range(3):  # a few updates, so that the networks differ from their initialisation
+        data = uneven_batch(model)
+        before = copy.deepcopy(model.policy)
+        stats = model._update(data)
+        policy_loss, critic_loss = expected_losses(model, before, data)
+        assert losses["policy loss"] == pytest.approx(policy_loss, rel=1e-4, abs=1e-6)
+        assert losses["critic loss"] == pytest.approx(critic_loss, rel=1e-4, abs=1e-6)
+    for key in ("policy_loss", "critic_loss", "explained_variance", "advantage", "effective_sample_size"):
+        assert key in stats
+
+
+def test_critic_steps_take_several_critic_steps():
+    model = make(HAHC, {"critic": "expected_sarsa", "critic_steps": 3})
+    names = []
+    step = model._step
+    model._step = lambda loss, optimizer, name: names.append(name) or step(loss, optimizer, name)  # type: ignore
+    model._update(uneven_batch(model))
+    assert names == ["critic loss"] * 3 + ["policy loss"]
+
+
+# --------------------------------------------------------------------------------------------------------------
+# the SB3 surface
+# --------------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("algo,kwargs", SETTINGS, ids=IDS)
+def test_learn_predict_and_tensorboard(algo, kwargs, tmp_path):
+    model = make(algo, kwargs, tensorboard_log=str(tmp_path))
+    assert model.policy.critic_kind == ("q" if kwargs["critic"] == "expected_sarsa" else "value")
+    before = parameters(model)
+    model.learn(120)
+    assert model._n_updates > 0 and not np.allclose(before, parameters(model))
+    obs = make_goal_vec_env(BITS, n_envs=5, seed=1, env_kwargs={"n_bits": 3}).reset()
+    actions, _ = model.predict(obs, deterministic=True)
+    assert actions.shape == (5,) and all(model.action_space.contains(int(a)) for a in actions)
+    assert any(path.name.startswith("events") for path in tmp_path.rglob("*"))
+
+
+@pytest.mark.parametrize("algo,kwargs", [SETTINGS[1], SETTINGS[3], SETTINGS[4]], ids=["hac-td", "hahc-mc-first", "hahc-es"])
+def test_save_load_round_trip_with_critic_optimizer(algo, kwargs, tmp_path):
+    model = make(algo, kwargs, critic_learning_rate=3e-3).learn(120)
+    model.save(tmp_path / "model.zip")
+    loaded = algo.load(tmp_path / "model.zip", device="cpu")
+    np.testing.assert_array_equal(parameters(model), parameters(loaded))
+    assert loaded.critic == model.critic and loaded.critic_steps == model.critic_steps
+    assert loaded.policy.critic_kind == model.policy.critic_kind
+    assert getattr(loaded, "correct_first_action", None) == getattr(model, "correct_first_action", None)
+    saved, restored = model.policy.critic_optimizer.state_dict(), loaded.policy.critic_optimizer.state_dict()
+    assert restored["param_groups"][0]["lr"] == 3e-3 and restored["state"]
+    for key, state in saved["state"].items():
+        for name, value in state.items():
+            np.testing.assert_array_equal(th.as_tensor(value).numpy(), th.as_tensor(restored["state"][key][name]).numpy())
+    obs = make_goal_vec_env(BITS, n_envs=8, seed=3, env_kwargs={"n_bits": 3}).reset()
+    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0])
+
+
+@pytest.mark.parametrize("algo,kwargs", [SETTINGS[0], SETTINGS[2], SETTINGS[4]], ids=["hac-mc", "hahc-mc", "hahc-es"])
+def test_same_seed_same_learning(algo, kwargs):
+    runs = [make(algo, kwargs, seed=7).learn(100) for _ in range(2)]
+    np.testing.assert_array_equal(parameters(runs[0]), parameters(runs[1]))
+    other = make(algo, kwargs, seed=8).learn(100)
+    assert not np.allclose(parameters(runs[0]), parameters(other))
+
+
+def test_registry_and_bad_arguments():
+    assert ALGOS["hac"] is HAC and ALGOS["hahc"] is HAHC
+    with pytest.raises(ValueError, match="Unknown critic"):
+        HAC("MultiInputPolicy", BITS, critic="expected_sarsa", device="cpu")
+    with pytest.raises(ValueError, match="Unknown critic"):
+        HAHC("MultiInputPolicy", BITS, critic="td", device="cpu")
+    with pytest.raises(ValueError, match="critic_steps"):
+        HAHC("MultiInputPolicy", BITS, critic_steps=0, device="cpu")
