@@ -43,7 +43,11 @@ from sb3_hindsight.evaluation import evaluate_greedy
 from sb3_hindsight.experiments.metadata import package_versions
 
 NET = {"net_arch": [256, 256]}
-ENVS = {"bit flipping 8": "sb3_hindsight/BitFlipping8-v0", "bit flipping 16": "sb3_hindsight/BitFlipping16-v0", "four rooms": "sb3_hindsight/FourRooms-v0"}
+ENVS = {
+    "bit flipping 8": "sb3_hindsight/BitFlipping8-v0",
+    "bit flipping 16": "sb3_hindsight/BitFlipping16-v0",
+    "four rooms": "sb3_hindsight/FourRooms-v0",
+}
 # The original TensorFlow implementation on this machine (issue 4), batch size 2, seconds per batch.
 ORIGINAL_SECONDS_PER_BATCH = {"bit flipping 8": 0.034, "bit flipping 16": 0.073, "four rooms": 0.118}
 ORIGINAL_EVAL_SECONDS = 0.8
@@ -78,8 +82,19 @@ class StopAfter(BaseCallback):
         return self.model._n_updates < self.n
 
 
-def seconds_per_batch(algo: type, kwargs: dict[str, Any], env_id: str, batch_size: int, n_batches: int, warmup: int = 3) -> float:
-    model = algo("MultiInputPolicy", env_id, batch_size=batch_size, seed=0, device="cpu", policy_kwargs=NET, max_active_goals=8, **kwargs)
+def seconds_per_batch(
+    algo: type, kwargs: dict[str, Any], env_id: str, batch_size: int, n_batches: int, warmup: int = 3
+) -> float:
+    model = algo(
+        "MultiInputPolicy",
+        env_id,
+        batch_size=batch_size,
+        seed=0,
+        device="cpu",
+        policy_kwargs=NET,
+        max_active_goals=8,
+        **kwargs,
+    )
     stop = StopAfter(n_batches + warmup, warmup)
     model.learn(10**9, callback=stop)
     return (time.perf_counter() - stop.start) / n_batches
@@ -88,7 +103,9 @@ def seconds_per_batch(algo: type, kwargs: dict[str, Any], env_id: str, batch_siz
 def a2c_seconds_per_update(env_id: str, batch_size: int, n_updates: int, warmup: int = 3) -> float:
     horizon = make_goal_vec_env(env_id).max_episode_steps
     env = make_vec_env(env_id, n_envs=batch_size, seed=0)
-    model = A2C("MultiInputPolicy", env, n_steps=horizon, seed=0, device="cpu", policy_kwargs={**NET, "activation_fn": th.nn.Tanh})
+    model = A2C(
+        "MultiInputPolicy", env, n_steps=horizon, seed=0, device="cpu", policy_kwargs={**NET, "activation_fn": th.nn.Tanh}
+    )
     model.learn(warmup * horizon * batch_size)
     start = time.perf_counter()
     model.learn(n_updates * horizon * batch_size, reset_num_timesteps=False)
@@ -123,7 +140,7 @@ def _format_batch_row(row: dict[str, Any]) -> str:
 
 def mlp_flops(rows: int, layer_sizes: list[int]) -> float:
     """Forward + backward FLOPs of an MLP on ``rows`` rows (backward = 2x forward)."""
-    macs = sum(a * b for a, b in zip(layer_sizes[:-1], layer_sizes[1:]))
+    macs = sum(a * b for a, b in zip(layer_sizes[:-1], layer_sizes[1:], strict=True))
     return 3 * 2 * rows * macs
 
 
@@ -159,12 +176,14 @@ def goal_scaling(quick: bool) -> list[dict[str, Any]]:
                 goal_alive=th.ones(batch_size, n_goals, horizon, dtype=th.bool),
             )
             repeats = 5 if quick else 15
-            update = time_call(lambda: model._update(data), repeats)
+            update = time_call(lambda data=data: model._update(data), repeats)
             rows = batch_size * (n_goals + 1) * horizon
-            mlp = th.nn.Sequential(th.nn.Linear(layers[0], 256), th.nn.Tanh(), th.nn.Linear(256, 256), th.nn.Tanh(), th.nn.Linear(256, n_actions))
+            mlp = th.nn.Sequential(
+                th.nn.Linear(layers[0], 256), th.nn.Tanh(), th.nn.Linear(256, 256), th.nn.Tanh(), th.nn.Linear(256, n_actions)
+            )
             x = th.randn(rows, layers[0])
 
-            def plain() -> None:
+            def plain(mlp: th.nn.Module = mlp, x: th.Tensor = x) -> None:
                 mlp.zero_grad()
                 mlp(x).sum().backward()
 
@@ -183,7 +202,8 @@ def goal_scaling(quick: bool) -> list[dict[str, Any]]:
             rows_out.append(row)
             print(
                 f"bs{batch_size:<3} goals {n_goals:3d} rows {rows:6d}: update {update * 1e3:7.2f} ms "
-                f"({row['update_gflops']:5.1f} GFLOP/s) plain MLP {reference * 1e3:7.2f} ms ({row['plain_mlp_gflops']:5.1f} GFLOP/s)"
+                f"({row['update_gflops']:5.1f} GFLOP/s) plain MLP {reference * 1e3:7.2f} ms "
+                f"({row['plain_mlp_gflops']:5.1f} GFLOP/s)"
                 f" ratio {row['throughput_ratio']:.2f}",
                 flush=True,
             )
@@ -210,19 +230,45 @@ def evaluation_speed(quick: bool) -> dict[str, Any]:
 
     bare = time_call(floor, 5 if quick else 20)
     result = {"n_episodes": n, "evaluate_greedy_seconds": ours, "numpy_floor_seconds": bare, "ratio_to_floor": ours / bare}
-    print(f"evaluation of {n} episodes: {ours * 1e3:.1f} ms, numpy floor {bare * 1e3:.1f} ms, ratio {ours / bare:.2f}", flush=True)
+    print(
+        f"evaluation of {n} episodes: {ours * 1e3:.1f} ms, numpy floor {bare * 1e3:.1f} ms, ratio {ours / bare:.2f}",
+        flush=True,
+    )
     return result
 
 
 def definitive_run() -> dict[str, Any]:
     with tempfile.TemporaryDirectory() as folder:
-        command = [sys.executable, "-m", "sb3_hindsight", "train", "--algo", "hpg", "--env", "sb3_hindsight/BitFlipping8-v0", "--seed", "0", "-f", folder]
+        command = [
+            sys.executable,
+            "-m",
+            "sb3_hindsight",
+            "train",
+            "--algo",
+            "hpg",
+            "--env",
+            "sb3_hindsight/BitFlipping8-v0",
+            "--seed",
+            "0",
+            "-f",
+            folder,
+        ]
         start = time.perf_counter()
         subprocess.run(command, check=True, capture_output=True, text=True)
         wall = time.perf_counter() - start
     peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-    result = {"command": " ".join(command[1:]), "wall_seconds": wall, "peak_rss_mib": peak_mib, "n_batches": 2000, "n_evaluations": 101}
-    print(f"definitive bit flipping 8 run (2000 batches, 101 x 256-episode evaluations): {wall:.1f} s, peak RSS {peak_mib:.0f} MiB", flush=True)
+    result = {
+        "command": " ".join(command[1:]),
+        "wall_seconds": wall,
+        "peak_rss_mib": peak_mib,
+        "n_batches": 2000,
+        "n_evaluations": 101,
+    }
+    print(
+        f"definitive bit flipping 8 run (2000 batches, 101 x 256-episode evaluations): {wall:.1f} s, "
+        f"peak RSS {peak_mib:.0f} MiB",
+        flush=True,
+    )
     return result
 
 
@@ -241,6 +287,10 @@ def machine() -> dict[str, Any]:
     }
 
 
+def _verdict(met: bool, factor: float) -> str:
+    return "met" if met else f"missed by {factor:.2f}x"
+
+
 def targets(result: dict[str, Any]) -> list[str]:
     lines = []
     for row in result["per_batch"]:
@@ -248,16 +298,22 @@ def targets(result: dict[str, Any]) -> list[str]:
             ratio = row["HPG"] / row["A2C"]
             original = ORIGINAL_SECONDS_PER_BATCH[row["env"]] / row["HPG"]
             lines.append(
-                f"{row['env']}: HPG/A2C = {ratio:.2f} (target <= 0.5: {'met' if ratio <= 0.5 else f'missed by {ratio / 0.5:.2f}x'}); "
-                f"{original:.1f}x faster than the original implementation (target >= 10x: {'met' if original >= 10 else 'missed'})"
+                f"{row['env']}: HPG/A2C = {ratio:.2f} (target <= 0.5: {_verdict(ratio <= 0.5, ratio / 0.5)}); "
+                f"{original:.1f}x faster than the original implementation "
+                f"(target >= 10x: {_verdict(original >= 10, 10 / original)})"
             )
     worst = min(row["throughput_ratio"] for row in result["goal_scaling"] if row["rows"] >= 1000)
-    lines.append(f"hindsight update throughput / plain MLP (>= 1000 rows): worst {worst:.2f} (target >= 0.5: {'met' if worst >= 0.5 else 'missed'})")
+    lines.append(
+        f"hindsight update throughput / plain MLP (>= 1000 rows): worst {worst:.2f} "
+        f"(target >= 0.5: {_verdict(worst >= 0.5, 0.5 / worst)})"
+    )
     ratio = result["evaluation"]["ratio_to_floor"]
-    lines.append(f"256-episode evaluation / numpy floor = {ratio:.2f} (target <= 2: {'met' if ratio <= 2 else 'missed'})")
+    lines.append(f"256-episode evaluation / numpy floor = {ratio:.2f} (target <= 2: {_verdict(ratio <= 2, ratio / 2)})")
     if "definitive_run" in result:
         wall = result["definitive_run"]["wall_seconds"]
-        lines.append(f"definitive bit flipping 8 run: {wall:.1f} s (target < 10 s: {'met' if wall < 10 else f'missed by {wall / 10:.2f}x'})")
+        lines.append(
+            f"definitive bit flipping 8 run: {wall:.1f} s (target < 10 s: {_verdict(wall < 10, wall / 10)})"
+        )
     return lines
 
 

@@ -19,7 +19,9 @@ def ratio(log_probs, original_log_probs, i, g, t_last):
     return product
 
 
-def hpg_terms(log_probs, original_log_probs, lengths, rewards, alive, weighted, per_decision, importance_weights, baseline=None):
+def hpg_terms(
+    log_probs, original_log_probs, lengths, rewards, alive, weighted, per_decision, importance_weights, baseline=None
+):
     """
     The factor of grad log pi(a_t|s_t,g) for every (i, g, t) in HPG / HPG+B (eq. 3.1, 3.2, 3.4-3.6).
 

@@ -92,7 +92,9 @@ def test_relabelling_matches_per_step_loop(env_id):
 
     for i in range(batch.n_episodes):
         for j, goal in enumerate(goals):
-            ref_rewards, ref_alive = reference.relabel_episode(batch.achieved_goals[i], goal, batch.lengths[i], reward_fn, terminated_fn)
+            ref_rewards, ref_alive = reference.relabel_episode(
+                batch.achieved_goals[i], goal, batch.lengths[i], reward_fn, terminated_fn
+            )
             np.testing.assert_array_equal(rewards[i, j, : batch.lengths[i]], ref_rewards)
             np.testing.assert_array_equal(alive[i, j, : batch.lengths[i]], ref_alive)
             assert not alive[i, j, batch.lengths[i] :].any()
@@ -103,7 +105,14 @@ def test_relabelling_matches_per_step_loop(env_id):
 
 def test_batched_hpg_loss_matches_loop_over_goals_and_steps():
     """The whole pipeline (buffer -> goals -> relabel -> one batched forward -> loss) against plain loops."""
-    model = HPG("MultiInputPolicy", "sb3_hindsight/BitFlipping-v0", batch_size=3, seed=4, device="cpu", policy_kwargs={"net_arch": [16]})
+    model = HPG(
+        "MultiInputPolicy",
+        "sb3_hindsight/BitFlipping-v0",
+        batch_size=3,
+        seed=4,
+        device="cpu",
+        policy_kwargs={"net_arch": [16]},
+    )
     model.learn(1)  # collect one batch and take one step so the policy is not uniform
     captured = {}
     prepare_batch = model.prepare_batch
@@ -135,6 +144,8 @@ def test_batched_hpg_loss_matches_loop_over_goals_and_steps():
             original[i, t] = log_prob(i, t, data.desired_goals[i].numpy())
             for j, goal in enumerate(goals):
                 log_probs[i, j, t] = log_prob(i, t, goal)
-    terms = reference.hpg_terms(log_probs, original, lengths, data.goal_rewards.numpy(), data.goal_alive.numpy(), True, True, True)
+    terms = reference.hpg_terms(
+        log_probs, original, lengths, data.goal_rewards.numpy(), data.goal_alive.numpy(), True, True, True
+    )
     expected = reference.surrogate_loss(log_probs, terms, data.goal_alive.numpy())
     assert captured["policy loss"] == pytest.approx(expected, rel=1e-5, abs=1e-7)

@@ -34,7 +34,12 @@ def random_batch(seed: int, n_episodes: int = 3, n_goals: int = 4, horizon: int 
 def batched_terms(log_probs, original, mask, rewards, alive, weighted, per_decision, importance_weights, baseline=None):
     lp = th.tensor(log_probs)
     weights = hindsight.hindsight_weights(
-        lp, th.tensor(original), th.tensor(mask), weighted=weighted, per_decision=per_decision, importance_weights=importance_weights
+        lp,
+        th.tensor(original),
+        th.tensor(mask),
+        weighted=weighted,
+        per_decision=per_decision,
+        importance_weights=importance_weights,
     )
     b = None if baseline is None else th.tensor(baseline)
     return hindsight.hpg_return_term(weights, th.tensor(rewards), th.tensor(alive), b)

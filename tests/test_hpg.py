@@ -34,12 +34,14 @@ def parameters(model) -> np.ndarray:
 
 @pytest.mark.parametrize("algo,kwargs", ALGO_SETTINGS)
 def test_learn_predict_and_log(algo, kwargs, tmp_path):
-    model = algo("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL, tensorboard_log=str(tmp_path), **kwargs)
+    # 4 bits: even without hindsight, random episodes reach their goals often enough to move the policy.
+    env = make_goal_vec_env("sb3_hindsight/BitFlipping-v0", seed=0, env_kwargs={"n_bits": 4})
+    model = algo("MultiInputPolicy", env, seed=0, device="cpu", policy_kwargs=SMALL, tensorboard_log=str(tmp_path), **kwargs)
     before = parameters(model)
     model.learn(200)
     assert model._n_updates > 0
     assert not np.allclose(before, parameters(model))
-    env = make_goal_vec_env(BITS8, n_envs=4, seed=1)
+    env = make_goal_vec_env("sb3_hindsight/BitFlipping-v0", n_envs=4, seed=1, env_kwargs={"n_bits": 4})
     actions, _ = model.predict(env.reset(), deterministic=True)
     assert actions.shape == (4,) and env.action_space.contains(int(actions[0]))
     # The greedy action is the policy's most probable one.

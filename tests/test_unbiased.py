@@ -11,7 +11,6 @@ import itertools
 
 import gymnasium as gym
 import numpy as np
-import pytest
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import DummyVecEnv

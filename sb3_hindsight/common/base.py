@@ -184,7 +184,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             self._restore_training_state()
         if reset_num_timesteps or self._last_obs is None:  # the env is about to be reset
             self.rollout_buffer.reset_running()
-        total_timesteps, callback = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        total_timesteps, callback = super()._setup_learn(
+            total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar
+        )
         self._reward_offset_value = self._resolve_reward_offset()
         if self._compute_terminated is None:
             self._compute_terminated = self._terminated_from_reward

@@ -225,9 +225,7 @@ class EpisodeBuffer:
             episode = value[env_idx, : length + 1].copy()
             episode[length] = terminal_obs[key]
             observations[key] = episode
-        self._completed.append(
-            (observations, self._actions[env_idx, :length].copy(), self._rewards[env_idx, :length].copy())
-        )
+        self._completed.append((observations, self._actions[env_idx, :length].copy(), self._rewards[env_idx, :length].copy()))
         self._steps[env_idx] = 0
 
     def get(self) -> EpisodeBatch:
@@ -353,7 +351,9 @@ def failure_reward(observation_space: spaces.Dict, compute_reward: Callable[...,
     return None
 
 
-def to_torch(batch: EpisodeBatch, goals: np.ndarray, goal_rewards: np.ndarray, goal_alive: np.ndarray, device: th.device) -> HindsightData:
+def to_torch(
+    batch: EpisodeBatch, goals: np.ndarray, goal_rewards: np.ndarray, goal_alive: np.ndarray, device: th.device
+) -> HindsightData:
     """Move a relabelled batch to ``device`` as :class:`HindsightData`."""
 
     def tensor(array: np.ndarray, dtype: th.dtype | None = None) -> th.Tensor:

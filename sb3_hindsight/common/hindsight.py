@@ -157,9 +157,7 @@ def policy_gradient_loss(log_probs: th.Tensor, returns: th.Tensor, mask: th.Tens
     return -(log_probs * returns.detach() * mask).sum() / n_episodes
 
 
-def hpg_return_term(
-    weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, baseline: th.Tensor | None = None
-) -> th.Tensor:
+def hpg_return_term(weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, baseline: th.Tensor | None = None) -> th.Tensor:
     """
     The factor multiplying ``grad log pi(a_t|s_t,g)`` in HPG (eq. 3.6) and HPG+B (eq. 3.4-3.5).
 

@@ -217,7 +217,9 @@ class GoalConditionedPolicy(BasePolicy):
                 self.make_features_extractor(), n_outputs, self.critic_net_arch, activation_fn, time_input=True
             )
             init_weights(self.critic, weight_init, init_std)
-            self.critic_optimizer = self.optimizer_class(self.critic.parameters(), lr=critic_learning_rate, **self.optimizer_kwargs)
+            self.critic_optimizer = self.optimizer_class(
+                self.critic.parameters(), lr=critic_learning_rate, **self.optimizer_kwargs
+            )
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
@@ -248,8 +250,10 @@ class GoalConditionedPolicy(BasePolicy):
         logits = self.actor.act(self.preprocess(obs))
         if deterministic:
             return logits.argmax(dim=-1)
-        # Same distribution as torch.distributions.Categorical(logits).sample(), without its validation overhead.
-        return th.multinomial(th.softmax(logits, dim=-1), 1).squeeze(-1)
+        # Inverse-CDF sampling: the distribution of Categorical(logits).sample(), several times cheaper per call.
+        cumulative = th.softmax(logits, dim=-1).cumsum(dim=-1)
+        uniform = th.rand(cumulative.shape[:-1] + (1,), device=cumulative.device, dtype=cumulative.dtype)
+        return (cumulative < uniform).sum(dim=-1).clamp_(max=logits.shape[-1] - 1)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         return self(observation, deterministic)

@@ -16,7 +16,8 @@ Goals
 
 Termination
     On reaching the goal (reward ``T - j``, ``T = max_episode_steps + 1 = 28``), on losing a life, or after
-    ``max_episode_steps = 27`` actions (truncation; T = 28 states as REFERENCE.md and the original code count it). A life counts as lost at the capture by a ghost, when the
+    ``max_episode_steps = 27`` actions (truncation; T = 28 states as REFERENCE.md and the original code count
+    it). A life counts as lost at the capture by a ghost, when the
     game enters its death animation (RAM byte :data:`RAM_GAME_PHASE` in :data:`DEATH_PHASE_VALUES`); the lives
     counter itself only drops ~77 frames (6 steps) later, at the end of the animation. With
     ``end_on_capture=False`` the episode ends at that drop instead (as the original HPG code).

@@ -28,7 +28,14 @@ class _PolicyGradient(HindsightAlgorithm):
     ) -> None:
         self.baseline = baseline
         self.baseline_learning_rate = baseline_learning_rate
-        super().__init__(policy, env, learning_rate=learning_rate, batch_size=batch_size, critic_learning_rate=baseline_learning_rate, **kwargs)
+        super().__init__(
+            policy,
+            env,
+            learning_rate=learning_rate,
+            batch_size=batch_size,
+            critic_learning_rate=baseline_learning_rate,
+            **kwargs,
+        )
 
     def _critic_kind(self) -> str | None:
         return "value" if self.baseline else None
