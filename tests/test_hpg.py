@@ -176,6 +176,8 @@ def test_bad_input_errors():
         HPG("MultiInputPolicy", DummyVecEnv([NoComputeReward]), device="cpu")
     with pytest.raises(ValueError, match="same shape"):
         HPG("MultiInputPolicy", DummyVecEnv([lambda: WithComputeReward(goal_shape=(3,))]), device="cpu")
+    with pytest.raises(ValueError, match="Discrete action space"):
+        HPG("MultiInputPolicy", DummyVecEnv([lambda: SB3BitFlippingEnv(n_bits=4, continuous=True)]), device="cpu")
     with pytest.raises(ValueError, match="max_active_goals"):
         HPG("MultiInputPolicy", BITS8, max_active_goals=0, device="cpu")
     with pytest.raises(ValueError, match="batch_size"):
@@ -196,3 +198,9 @@ def test_nan_loss_is_refused_and_parameters_unchanged():
     with pytest.raises(RuntimeError, match="policy loss is nan"):
         model.learn(50, reset_num_timesteps=False)
     np.testing.assert_array_equal(before, parameters(model))
+
+
+def test_progress_bar(capsys):
+    model = HPG("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL)
+    model.learn(100, progress_bar=True)
+    assert model.num_timesteps >= 100

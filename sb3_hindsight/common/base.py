@@ -14,7 +14,6 @@ from gymnasium import spaces
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
-from stable_baselines3.common.utils import obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hindsight.common.episode_buffer import (
@@ -103,10 +102,16 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self.max_active_goals = max_active_goals
         self.critic_learning_rate = critic_learning_rate
         self.reward_offset = reward_offset
-        self.n_envs_requested = n_envs
+        env = _make_env(env, n_envs, seed)
+        action_space = getattr(env, "action_space", None)
+        if action_space is not None and not isinstance(action_space, spaces.Discrete):
+            raise ValueError(
+                f"{type(self).__name__} needs a Discrete action space (its estimators use log pi(a | s, g) of a softmax "
+                f"policy, as the thesis), got {action_space}: discretise the actions, as FetchPushDiscrete-v0 does."
+            )
         super().__init__(
             policy,
-            _make_env(env, n_envs, seed),
+            env,
             learning_rate=learning_rate,
             n_steps=1,
             gamma=1.0,
@@ -213,9 +218,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         assert self._last_obs is not None, "No previous observation was provided"
         self.policy.set_training_mode(False)
         callback.on_rollout_start()
+        sample_actions = self.policy.action_sampler()
         while not rollout_buffer.full:
-            with th.inference_mode():
-                actions = self.policy(obs_as_tensor(self._last_obs, self.device)).cpu().numpy()  # type: ignore[arg-type]
+            actions = sample_actions(self._last_obs)  # type: ignore[arg-type]
             new_obs, rewards, dones, infos = env.step(actions)
             self.num_timesteps += env.num_envs
             callback.update_locals(locals())

@@ -68,7 +68,9 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         :param observations: preprocessed observation dict, batch ``[N]``.
         :return: ``[N, features_dim]``.
         """
-        return self.combine(self.state_features(observations["observation"]), observations["desired_goal"].flatten(1))
+        # One concatenation of 2-D inputs (the acting hot path: one call per env step).
+        state = observations["observation"].flatten(1)
+        return th.cat([state, observations["desired_goal"].flatten(1).to(state.dtype)], dim=1).float()
 
 
 class GoalCnnExtractor(BaseFeaturesExtractor):

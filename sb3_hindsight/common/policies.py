@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import Any, ClassVar
 
+import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.preprocessing import preprocess_obs
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from stable_baselines3.common.utils import obs_as_tensor
 from torch import nn
 
 from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
@@ -72,7 +75,8 @@ class GoalConditionedNetwork(nn.Module):
 
     @property
     def goal_aware(self) -> bool:
-        return hasattr(self.features_extractor, "state_features") and hasattr(self.features_extractor, "combine")
+        extractor = self.features_extractor
+        return callable(getattr(extractor, "state_features", None)) and callable(getattr(extractor, "combine", None))
 
     def forward(self, obs: dict[str, th.Tensor], time_steps: th.Tensor | None = None) -> th.Tensor:
         """
@@ -131,6 +135,64 @@ class GoalConditionedNetwork(nn.Module):
         if time_steps is not None:
             time_steps = time_steps.reshape(1, 1, n_steps)
         return self._head(features, time_steps)
+
+
+class NumpyMlpActor:
+    """
+    A numpy mirror of an MLP actor, for sampling actions on the CPU one env step at a time.
+
+    For a single row, torch's per-op dispatch costs several times the arithmetic. The arrays are views of the very
+    parameters the optimiser updates in place, so the mirror always computes the policy's current logits; the
+    uniform draws come from torch's generator, so seeding and saved RNG states behave as for the torch path.
+
+    :param layers: ``("linear", weight, bias)`` and ``("activation", function, None)`` steps of the head.
+    :param n_actions: number of actions.
+    """
+
+    ACTIVATIONS: ClassVar[dict[type[nn.Module], Callable[[np.ndarray], np.ndarray]]] = {
+        nn.Tanh: lambda x: np.tanh(x, out=x),
+        nn.ReLU: lambda x: np.maximum(x, 0, out=x),
+    }
+
+    def __init__(self, layers: list[tuple[str, Any, Any]], n_actions: int) -> None:
+        self.layers = layers
+        self.n_actions = n_actions
+
+    @classmethod
+    def from_network(cls, network: GoalConditionedNetwork, n_actions: int) -> NumpyMlpActor | None:
+        """The mirror of ``network``, or ``None`` when it is not a CPU MLP over a :class:`GoalMlpExtractor`."""
+        if type(network.features_extractor) is not GoalMlpExtractor:
+            return None
+        layers: list[tuple[str, Any, Any]] = []
+        for layer in network.head:
+            if isinstance(layer, nn.Linear) and layer.weight.device.type == "cpu" and layer.weight.dtype == th.float32:
+                bias = None if layer.bias is None else layer.bias.detach().numpy()
+                layers.append(("linear", layer.weight.detach().numpy().T, bias))
+            elif type(layer) in cls.ACTIVATIONS:
+                layers.append(("activation", cls.ACTIVATIONS[type(layer)], None))
+            else:
+                return None
+        return cls(layers, n_actions)
+
+    def logits(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """Action logits of raw numpy observations of a VecEnv, ``[n_envs, n_actions]``."""
+        n_rows = len(obs[GOAL_KEY])
+        x = np.concatenate([obs[STATE_KEY].reshape(n_rows, -1), obs[GOAL_KEY].reshape(n_rows, -1)], axis=1, dtype=np.float32)
+        for kind, first, second in self.layers:
+            if kind == "linear":
+                x = x @ first
+                if second is not None:
+                    x += second
+            else:
+                x = first(x)
+        return x
+
+    def sample(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """Sample one action per row of ``obs`` (inverse CDF, like the torch path)."""
+        logits = self.logits(obs)
+        cumulative = np.exp(logits - logits.max(axis=1, keepdims=True)).cumsum(axis=1)
+        uniform = th.rand(len(logits), 1).numpy() * cumulative[:, -1:]
+        return np.minimum((cumulative < uniform).sum(axis=1), self.n_actions - 1)
 
 
 class GoalConditionedPolicy(BasePolicy):
@@ -201,6 +263,10 @@ class GoalConditionedPolicy(BasePolicy):
         self.critic_kind = critic
         self.critic_learning_rate = critic_learning_rate
         self.time_scale = time_scale
+        # preprocess_obs only casts float Boxes to float: skip it for them (it runs once per env step).
+        self._float_boxes_only = all(
+            isinstance(space, spaces.Box) and space.dtype == np.float32 for space in observation_space.spaces.values()
+        )
         n_actions = int(action_space.n)
 
         self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_actions, self.net_arch, activation_fn)
@@ -238,7 +304,9 @@ class GoalConditionedPolicy(BasePolicy):
         return data
 
     def preprocess(self, obs: PyTorchObs) -> dict[str, th.Tensor]:
-        """Normalise images and one-hot discrete parts, as SB3 extractors expect."""
+        """Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged)."""
+        if self._float_boxes_only:
+            return obs  # type: ignore[return-value]
         return preprocess_obs(obs, self.observation_space, normalize_images=self.normalize_images)  # type: ignore[return-value]
 
     def logits(self, obs: PyTorchObs) -> th.Tensor:
@@ -257,6 +325,21 @@ class GoalConditionedPolicy(BasePolicy):
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         return self(observation, deterministic)
+
+    def action_sampler(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
+        """
+        A function from raw VecEnv observations to sampled actions, for collecting one batch: the numpy mirror of
+        the actor when it is a CPU MLP (:class:`NumpyMlpActor`), else this policy's torch forward.
+        """
+        mirror = NumpyMlpActor.from_network(self.actor, int(self.action_space.n))  # type: ignore[attr-defined]
+        if mirror is not None and self.device.type == "cpu":
+            return mirror.sample
+
+        def sample(obs: dict[str, np.ndarray]) -> np.ndarray:
+            with th.inference_mode():
+                return self(obs_as_tensor(obs, self.device)).cpu().numpy()  # type: ignore[arg-type]
+
+        return sample
 
     def goal_log_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """

@@ -1,0 +1,98 @@
+"""The goal-conditional policy: batched goal forward, the numpy acting mirror, sampling."""
+
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.utils import obs_as_tensor
+
+from sb3_hindsight import HPG
+from sb3_hindsight.common.cnn import GoalMlpExtractor
+from sb3_hindsight.common.policies import GoalConditionedPolicy, NumpyMlpActor
+from sb3_hindsight.envs import make_goal_vec_env
+
+th.set_num_threads(1)
+BITS = "sb3_hindsight/BitFlipping-v0"
+
+
+def make_policy(**kwargs) -> GoalConditionedPolicy:
+    env = make_goal_vec_env(BITS, env_kwargs={"n_bits": 5})
+    return HPG("MultiInputPolicy", env, seed=0, device="cpu", policy_kwargs={"weight_init": "default", **kwargs}).policy
+
+
+class OpaqueExtractor(GoalMlpExtractor):
+    """The same features without the goal-aware methods: the policy must fall back to one row per (state, goal)."""
+
+    state_features = None  # type: ignore[assignment]
+    combine = None  # type: ignore[assignment]
+
+    def forward(self, observations):
+        return th.cat([observations["observation"].flatten(1), observations["desired_goal"].flatten(1)], dim=1)
+
+
+def random_episodes(n_episodes=3, n_steps=4, n_goals=5, n_bits=5, seed=0):
+    rng = np.random.default_rng(seed)
+    obs = {
+        key: th.as_tensor(rng.integers(0, 2, (n_episodes, n_steps, n_bits)).astype(np.float32))
+        for key in ("observation", "achieved_goal", "desired_goal")
+    }
+    goals = th.as_tensor(rng.integers(0, 2, (n_episodes, n_goals, n_bits)).astype(np.float32))
+    actions = th.as_tensor(rng.integers(0, n_bits, (n_episodes, n_steps)))
+    return obs, goals, actions
+
+
+def test_goal_aware_forward_equals_per_row_forward():
+    policy = make_policy()
+    opaque = make_policy(features_extractor_class=OpaqueExtractor)
+    opaque.load_state_dict(policy.state_dict())
+    obs, goals, actions = random_episodes()
+    fast = policy.goal_log_probs(obs, goals, actions)
+    slow = opaque.goal_log_probs(obs, goals, actions)
+    np.testing.assert_allclose(fast.detach().numpy(), slow.detach().numpy(), rtol=1e-6, atol=1e-6)
+    # And both equal one call per (episode, goal, step).
+    for i in range(goals.shape[0]):
+        for g in range(goals.shape[1]):
+            for t in range(actions.shape[1]):
+                single = {key: value[i, t][None] for key, value in obs.items()}
+                single["desired_goal"] = goals[i, g][None]
+                expected = th.log_softmax(policy.logits(single), -1)[0, actions[i, t]]
+                assert float(fast[i, g, t]) == pytest.approx(float(expected), abs=1e-6)
+
+
+def test_numpy_mirror_matches_torch_logits_and_follows_updates():
+    policy = make_policy()
+    env = make_goal_vec_env(BITS, n_envs=16, seed=3, env_kwargs={"n_bits": 5})
+    obs = env.reset()
+    mirror = NumpyMlpActor.from_network(policy.actor, 5)
+    assert mirror is not None
+    with th.no_grad():
+        expected = policy.logits(obs_as_tensor(obs, policy.device)).numpy()
+    np.testing.assert_allclose(mirror.logits(obs), expected, rtol=1e-5, atol=1e-6)
+    with th.no_grad():  # an in-place parameter change is seen by the mirror (it holds views)
+        for parameter in policy.actor.parameters():
+            parameter.add_(0.1)
+        expected = policy.logits(obs_as_tensor(obs, policy.device)).numpy()
+    np.testing.assert_allclose(mirror.logits(obs), expected, rtol=1e-5, atol=1e-5)
+
+
+@pytest.mark.parametrize("use_mirror", [True, False])
+def test_sampled_actions_follow_the_softmax(use_mirror):
+    policy = make_policy()
+    with th.no_grad():
+        policy.actor.head[-1].bias.copy_(th.tensor([1.0, 0.0, -1.0, 0.5, 2.0]))
+    env = make_goal_vec_env(BITS, n_envs=1, seed=1, env_kwargs={"n_bits": 5})
+    obs = env.reset()
+    many = {key: np.repeat(value, 20000, axis=0) for key, value in obs.items()}
+    sampler = policy.action_sampler() if use_mirror else (lambda o: policy(obs_as_tensor(o, policy.device)).numpy())
+    th.manual_seed(0)
+    counts = np.bincount(sampler(many), minlength=5) / 20000
+    with th.no_grad():
+        probs = th.softmax(policy.logits(obs_as_tensor(obs, policy.device)), -1)[0].numpy()
+    np.testing.assert_allclose(counts, probs, atol=0.015)
+
+
+def test_action_sampler_falls_back_to_torch_for_other_extractors():
+    policy = make_policy(features_extractor_class=OpaqueExtractor)
+    assert NumpyMlpActor.from_network(policy.actor, 5) is None
+    env = make_goal_vec_env(BITS, n_envs=4, seed=1, env_kwargs={"n_bits": 5})
+    actions = policy.action_sampler()(env.reset())
+    assert actions.shape == (4,) and actions.min() >= 0 and actions.max() < 5
