@@ -129,12 +129,41 @@ def _hyper(entry: dict) -> str:
     return ", ".join(parts)
 
 
+def rst_table(cells: dict[tuple[str, str], dict]) -> str:
+    """The same cells as a Sphinx list-table, with the learning curves of every report, for docs/guide/results.rst."""
+    rows = [line.strip("|").split("|") for line in table(cells).splitlines()[2:]]
+    out = [
+        ".. list-table:: Our average performance (batch size 2) beside the thesis's",
+        "   :header-rows: 1",
+        "",
+        "   * - environment",
+        "     - algorithm",
+        "     - ours (mean ± std)",
+        "     - runs",
+        "     - thesis (20 runs)",
+        "     - difference",
+        "     - settings",
+    ]
+    for row in rows:
+        for i, cell in enumerate(row[:7]):
+            out.append(f"   {'* -' if i == 0 else '  -'} {cell.strip() or ' '}".rstrip() if cell.strip() else f"   {'* -' if i == 0 else '  -'}")
+    out.append("")
+    for png in sorted(RESULTS.glob("**/report/learning_curves_*.png")):
+        if "search" in png.parts:
+            continue
+        relative = Path("..", "..", "benchmarks", "results", png.relative_to(RESULTS))
+        out += [f".. figure:: {relative.as_posix()}", "   :width: 80%", "", f"   ``{png.relative_to(RESULTS).as_posix()}``", ""]
+    return "\n".join(out) + "\n"
+
+
 def main() -> None:
     cells = load_cells()
     text = (RESULTS / "RESULTS.header.md").read_text() if (RESULTS / "RESULTS.header.md").exists() else ""
     out = RESULTS / "RESULTS.md"
     out.write_text(f"{text}\n## Average performance, batch size 2\n\n{table(cells)}\n")
-    print(f"wrote {out}")
+    docs = Path(__file__).parent.parent / "docs" / "guide" / "results_ours.rst"
+    docs.write_text(rst_table(cells))
+    print(f"wrote {out} and {docs}")
 
 
 if __name__ == "__main__":
