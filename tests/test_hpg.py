@@ -204,3 +204,9 @@ def test_progress_bar(capsys):
     model = HPG("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL)
     model.learn(100, progress_bar=True)
     assert model.num_timesteps >= 100
+
+
+@pytest.mark.parametrize("alias", ["MlpPolicy", "MultiInputPolicy"])
+def test_policy_alias_strings_work_with_goal_envs(alias):
+    model = HPG(alias, BITS8, seed=0, device="cpu", policy_kwargs=SMALL)
+    assert type(model.policy).__name__ == "GoalConditionedPolicy"

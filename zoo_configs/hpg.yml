@@ -77,3 +77,52 @@ sb3_hindsight/FourRooms-v0-bs16:
   batch_size: 16
   n_batches: 1700
   eval_freq: 17
+
+# --- FetchPush and Ms. Pac-man (thesis Table 4.2) ----------------------------------------------------------------
+# Definitive budgets below: 40000 batches / eval every 400 (bs2), 12500 / 125 (bs16); 10 runs per setting.
+# Hyperparameter-search budgets (thesis Table 4.2; pass --n-batches/--eval-freq, 5 runs per setting):
+#   Ms. Pac-man  bs2: 40000 batches / eval every 800   bs16: 12000 / 120
+#   FetchPush    bs2: 40000 / 800                      bs16: 15000 / 300
+# The thesis searched the policy learning rate over R2 = {1, 2.5, 5, 7.5, 10} x 10^-5 (--grid learning_rate=R2);
+# 5e-5 (a value of R2) is a starting point, to be replaced by the search's result.
+# Evaluation: 240 greedy episodes for Ms. Pac-man, 512 for FetchPush. Active goals: 8 (bs2), 3 (bs16).
+# The thesis ran no value baseline on these two envs (baseline=True uses the default baseline_learning_rate).
+# Networks (thesis 4.2.3), Glorot initialisation:
+#   Ms. Pac-man: CnnPolicy (conv 32@8x8/4, 64@4x4/2, 64@3x3/1, goal joined, 3 dense layers of 256 tanh units;
+#                net_arch=[] adds no further layer)
+#   FetchPush:   MultiInputPolicy, 3 hidden layers of 256 tanh units
+sb3_hindsight/MsPacmanGoal-v0: &mspacman
+  policy: CnnPolicy
+  policy_kwargs: "dict(net_arch=[], weight_init='glorot')"
+  batch_size: 2
+  n_batches: 40000
+  eval_freq: 400
+  n_eval_episodes: 240
+  learning_rate: !!float 5e-5
+  baseline: false
+  max_active_goals: 8
+
+sb3_hindsight/MsPacmanGoal-v0-bs16:
+  <<: *mspacman
+  batch_size: 16
+  n_batches: 12500
+  eval_freq: 125
+  max_active_goals: 3
+
+sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
+  policy: MultiInputPolicy
+  policy_kwargs: "dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot')"
+  batch_size: 2
+  n_batches: 40000
+  eval_freq: 400
+  n_eval_episodes: 512
+  learning_rate: !!float 5e-5
+  baseline: false
+  max_active_goals: 8
+
+sb3_hindsight/FetchPushDiscrete-v0-bs16:
+  <<: *fetchpush
+  batch_size: 16
+  n_batches: 12500
+  eval_freq: 125
+  max_active_goals: 3

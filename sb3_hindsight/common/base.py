@@ -102,6 +102,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self.max_active_goals = max_active_goals
         self.critic_learning_rate = critic_learning_rate
         self.reward_offset = reward_offset
+        if isinstance(policy, str) and policy in self.policy_aliases:
+            # SB3 refuses alias strings other than "MultiInputPolicy" for Dict spaces; ours all take Dict spaces.
+            policy = self.policy_aliases[policy]
         env = _make_env(env, n_envs, seed)
         action_space = getattr(env, "action_space", None)
         if action_space is not None and not isinstance(action_space, spaces.Discrete):

@@ -81,10 +81,10 @@ class FetchPushDiscreteEnv(GoalEnv):
     :param max_episode_steps: maximum number of actions per episode (``T - 1``); 50 as in the thesis.
     :param base_env_id: gymnasium-robotics id of the base env; default the newest ``FetchPush-v*``.
     :param base_env_kwargs: extra keyword arguments for the base env (``reward_type`` is forced to sparse).
-    :param render_mode: only ``None`` (the env does not render).
+    :param render_mode: ``None`` or ``"rgb_array"`` (passed to the base env, which renders only when asked).
     """
 
-    metadata: dict[str, Any] = {"render_modes": [], "render_fps": 25}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(
         self,
@@ -97,7 +97,7 @@ class FetchPushDiscreteEnv(GoalEnv):
         import_gymnasium_robotics()
         self.base_env_id = base_env_id or newest_fetch_push_id()
         kwargs = {**(base_env_kwargs or {}), "reward_type": "sparse"}
-        self.base_env = gym.make(self.base_env_id, disable_env_checker=True, **kwargs).unwrapped
+        self.base_env = gym.make(self.base_env_id, disable_env_checker=True, render_mode=render_mode, **kwargs).unwrapped
         base_space = self.base_env.observation_space["observation"]
         if base_space.shape != (BASE_OBS_DIM,):
             raise ValueError(f"{self.base_env_id}: expected a {BASE_OBS_DIM}-D observation, got {base_space.shape}")
@@ -166,9 +166,9 @@ class FetchPushDiscreteEnv(GoalEnv):
         info = {"is_success": bool(terminated), "time_step": self.time_step}
         return obs, float(reward), bool(terminated), bool(truncated), info
 
-    def render(self) -> None:
-        """The env does not render (no OpenGL needed)."""
-        return None
+    def render(self) -> np.ndarray | None:
+        """The base env's RGB frame with ``render_mode="rgb_array"`` (needs OpenGL then), else ``None``."""
+        return self.base_env.render() if self.render_mode == "rgb_array" else None
 
     def close(self) -> None:
         """Close the base env."""
