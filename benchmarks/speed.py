@@ -21,7 +21,6 @@ import argparse
 import json
 import os
 import platform
-import resource
 import statistics
 import subprocess
 import sys
@@ -254,9 +253,10 @@ def definitive_run() -> dict[str, Any]:
             folder,
         ]
         start = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True, text=True)
+        # GNU time reports the peak RSS of exactly this process (RUSAGE_CHILDREN would mix in every child so far).
+        completed = subprocess.run(["/usr/bin/time", "-f", "%M", *command], check=True, capture_output=True, text=True)
         wall = time.perf_counter() - start
-    peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    peak_mib = int(completed.stderr.strip().splitlines()[-1]) / 1024
     result = {
         "command": " ".join(command[1:]),
         "wall_seconds": wall,
