@@ -26,10 +26,16 @@ def _flat_dim(space: spaces.Space) -> int:
 
 
 def _join_shapes(state_features: th.Tensor, desired_goal: th.Tensor) -> tuple[int, ...]:
-    state_batch, goal_batch = state_features.shape[:-1], desired_goal.shape[:-1]
-    if state_batch == goal_batch:  # the per-step rollout case: skip the (slow) general broadcast
-        return tuple(state_batch)
-    return tuple(th.broadcast_shapes(state_batch, goal_batch))
+    state_batch, goal_batch = tuple(state_features.shape[:-1]), tuple(desired_goal.shape[:-1])
+    if state_batch == goal_batch:
+        return state_batch
+    # Broadcasting by hand: torch.broadcast_shapes is pure Python and costs ~0.1 ms, once per update.
+    n_dims = max(len(state_batch), len(goal_batch))
+    state_batch = (1,) * (n_dims - len(state_batch)) + state_batch
+    goal_batch = (1,) * (n_dims - len(goal_batch)) + goal_batch
+    if any(a != b and 1 not in (a, b) for a, b in zip(state_batch, goal_batch, strict=True)):
+        raise ValueError(f"State batch shape {state_batch} and goal batch shape {goal_batch} do not broadcast.")
+    return tuple(max(a, b) for a, b in zip(state_batch, goal_batch, strict=True))
 
 
 class GoalMlpExtractor(BaseFeaturesExtractor):

@@ -215,9 +215,8 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
     total = weights.sum(0)
     squares = (weights**2).sum(0)
     valid = squares > 0
-    if not bool(valid.any()):
-        return weights.new_zeros(())
-    return (total[valid] ** 2 / squares[valid]).mean()
+    per_slot = th.where(valid, total**2 / squares.clamp_min(th.finfo(weights.dtype).tiny), 0.0)
+    return per_slot.sum() / valid.sum().clamp_min(1)
 
 
 # ---------------------------------------------------------------------------------------------------------------
