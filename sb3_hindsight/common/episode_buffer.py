@@ -215,8 +215,9 @@ class EpisodeBuffer:
         self._actions[self._env_index, steps] = np.asarray(actions).reshape(self.n_envs)
         self._rewards[self._env_index, steps] = rewards
         self._steps += 1
-        for env_idx in np.flatnonzero(dones):
-            self._finish(int(env_idx), infos[env_idx]["terminal_observation"])
+        if dones.any():
+            for env_idx in np.flatnonzero(dones):
+                self._finish(int(env_idx), infos[env_idx]["terminal_observation"])
 
     def _finish(self, env_idx: int, terminal_obs: dict[str, np.ndarray]) -> None:
         length = int(self._steps[env_idx])

@@ -331,9 +331,13 @@ class GoalConditionedPolicy(BasePolicy):
         A function from raw VecEnv observations to sampled actions, for collecting one batch: the numpy mirror of
         the actor when it is a CPU MLP (:class:`NumpyMlpActor`), else this policy's torch forward.
         """
-        mirror = NumpyMlpActor.from_network(self.actor, int(self.action_space.n))  # type: ignore[attr-defined]
-        if mirror is not None and self.device.type == "cpu":
-            return mirror.sample
+        # The mirror holds views of the parameters: rebuild it only when the parameters were replaced.
+        key = tuple(parameter.data_ptr() for parameter in self.actor.parameters())
+        if getattr(self, "_mirror_key", None) != key:
+            self._mirror = NumpyMlpActor.from_network(self.actor, int(self.action_space.n))  # type: ignore[attr-defined]
+            self._mirror_key = key
+        if self._mirror is not None and self.device.type == "cpu":
+            return self._mirror.sample
 
         def sample(obs: dict[str, np.ndarray]) -> np.ndarray:
             with th.inference_mode():
