@@ -18,7 +18,7 @@ bitflip8() {
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams importance_weights=False learning_rate=1e-3 --label HPG-noIS
   # PyTorch's default initialisation instead of the thesis's truncated normal (std 0.01): see RESULTS.md.
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3 "$TORCH_INIT" --label HPG-torchinit
@@ -37,6 +37,7 @@ bitflip16() {
   local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-2}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
 }
 
 grids() {
