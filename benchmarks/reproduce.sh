@@ -50,7 +50,16 @@ grids() {
   done
 }
 
+empty_room_all() {
+  local env=sb3_hindsight/EmptyRoom-v0 f=$OUT/emptyroom runs=${RUNS_GRID:-3}
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=5e-4
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=5e-4
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
+}
+
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids)
+[ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids empty_room_all)
 for part in "${parts[@]}"; do "$part"; done
 for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done
