@@ -146,13 +146,15 @@ def rst_table(cells: dict[tuple[str, str], dict]) -> str:
     ]
     for row in rows:
         for i, cell in enumerate(row[:7]):
-            out.append(f"   {'* -' if i == 0 else '  -'} {cell.strip() or ' '}".rstrip() if cell.strip() else f"   {'* -' if i == 0 else '  -'}")
+            bullet = "* -" if i == 0 else "  -"
+            out.append(f"   {bullet} {cell.strip()}".rstrip())
     out.append("")
     for png in sorted(RESULTS.glob("**/report/learning_curves_*.png")):
         if "search" in png.parts:
             continue
         relative = Path("..", "..", "benchmarks", "results", png.relative_to(RESULTS))
-        out += [f".. figure:: {relative.as_posix()}", "   :width: 80%", "", f"   ``{png.relative_to(RESULTS).as_posix()}``", ""]
+        caption = f"   ``{png.relative_to(RESULTS).as_posix()}``"
+        out += [f".. figure:: {relative.as_posix()}", "   :width: 80%", "", caption, ""]
     return "\n".join(out) + "\n"
 
 
