@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduction of the thesis tables (batch size 2), in resumable parts: every command below is a
-# \`sb3-hindsight sweep\` that skips the runs it already finished, so the script can be stopped and re-run.
+# `sb3-hindsight sweep` that skips the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (parts: bitflip8 bitflip16 actor_critics grids empty_room_all; default all)
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
