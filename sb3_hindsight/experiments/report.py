@@ -383,6 +383,15 @@ def _new_figure(width: float = 7.0, height: float = 4.5) -> Any:
     return fig
 
 
+def _color(index: int, count: int) -> Any:
+    """Matplotlib's default cycle for up to 10 lines, tab20 beyond (so no two lines share a colour)."""
+    if count <= 10:
+        return f"C{index}"
+    import matplotlib
+
+    return matplotlib.colormaps["tab20"](index % 20)
+
+
 def plot_learning_curves(
     settings: Sequence[Setting], path: str | Path, title: str, optimum: float | None = None, **bootstrap_kwargs: Any
 ) -> None:
@@ -398,7 +407,7 @@ def plot_learning_curves(
     for index, s in enumerate(sorted(settings, key=lambda s: _label_key(s.label))):
         batches, curves = s.curves()
         mean, low, high = bootstrap_band(curves, **bootstrap_kwargs)
-        color = f"C{index}"
+        color = _color(index, len(settings))
         ax.plot(batches, mean, color=color, label=f"{s.label} ({len(s.runs)} runs)")
         ax.fill_between(batches, low, high, color=color, alpha=0.25, linewidth=0)
     if optimum is not None:
@@ -425,7 +434,7 @@ def plot_sensitivity(groups: dict[str, Sequence[Setting]], path: str | Path, tit
         x = np.arange(1, len(ordered) + 1)
         means = np.array([s.mean for s in ordered])
         stds = np.array([s.std for s in ordered])
-        color = f"C{index}"
+        color = _color(index, len(groups))
         ax.plot(x, means, marker="o", markersize=3, color=color, label=f"{label} ({len(ordered)} settings)")
         ax.fill_between(x, means - stds, means + stds, color=color, alpha=0.15, linewidth=0)
     from matplotlib.ticker import MaxNLocator
