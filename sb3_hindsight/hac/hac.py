@@ -202,30 +202,6 @@ class HAC(_ActorCritic):
 
     critic_choices = ("mc", "td")
 
-    def __init__(
-        self,
-        policy: str | type[GoalConditionedPolicy],
-        env: GymEnv | str,
-        learning_rate: float | Schedule = 5e-4,
-        batch_size: int = 2,
-        critic: str = "mc",
-        critic_learning_rate: float = 5e-4,
-        critic_steps: int = 1,
-        max_active_goals: int | None = None,
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(
-            policy,
-            env,
-            learning_rate=learning_rate,
-            batch_size=batch_size,
-            critic=critic,
-            critic_learning_rate=critic_learning_rate,
-            critic_steps=critic_steps,
-            max_active_goals=max_active_goals,
-            **kwargs,
-        )
-
     def _critic_loss(
         self,
         data: HindsightData,
