@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduction of the thesis tables (batch size 2), in resumable parts: every command below is a
 # `sb3-hindsight sweep` that skips the runs it already finished, so the script can be stopped and re-run.
-# Usage: bash benchmarks/reproduce.sh [PART ...]   (parts: bitflip8 bitflip16 actor_critics grids empty_room_all; default all)
+# Usage: bash benchmarks/reproduce.sh [PART ...]   (parts: bitflip8 bitflip16 actor_critics grids empty_room_all
+#        four_rooms_more; default all)
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
 # see benchmarks/results/RESULTS.md). Seeds: as many as CPU time allowed on a 2-core machine, marked in the
@@ -59,7 +60,13 @@ empty_room_all() {
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
 }
 
+four_rooms_more() {
+  local env=sb3_hindsight/FourRooms-v0 f=$OUT/fourrooms runs=${RUNS_GRID:-3}
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=5e-4
+}
+
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids empty_room_all)
+[ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids empty_room_all four_rooms_more)
 for part in "${parts[@]}"; do "$part"; done
 for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done
