@@ -11,7 +11,8 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
-# Learning rates are starting points (5e-4); replace them with the grid-search results
+# Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for the
+#   other Table 4.1 envs (searched by the thesis per env; ours is not yet) -- see benchmarks/results/RESULTS.md.
 #   (search: --grid learning_rate=R1 baseline_learning_rate=R1, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
@@ -26,7 +27,7 @@ common: &common
   n_eval_episodes: 256
   learning_rate: !!float 5e-4
   baseline: false
-  baseline_learning_rate: !!float 5e-4
+  baseline_learning_rate: !!float 1e-4
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
   <<: *common

@@ -12,7 +12,8 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
-# Learning rates are starting points (5e-4); replace them with the grid-search results
+# Learning rates: HAHC's critic rate is the low end of R3 (larger rates did worse, see benchmarks/results/RESULTS.md);
+#   the other rates are not searched yet (5e-4). Search with --grid learning_rate=R1 critic_learning_rate=R3.
 #   (search: --grid learning_rate=R1 critic_learning_rate=R3, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}, R3 = {1,5} x 10^-{2..7}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
@@ -27,7 +28,7 @@ common: &common
   n_eval_episodes: 256
   learning_rate: !!float 5e-4
   critic: mc
-  critic_learning_rate: !!float 5e-4
+  critic_learning_rate: !!float 1e-7  # the low end of R3: larger rates did worse (RESULTS.md)
   max_active_goals: 8
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
