@@ -2,6 +2,7 @@
 # Reproduction of the thesis tables (batch size 2), in resumable parts: every command below is a
 # `sb3-hindsight sweep` that skips the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (parts: bitflip8 bitflip16 actor_critics grids empty_room_all
+#        search_bitflip8 search_actor_critics search_bs16
 #        four_rooms_more; default all)
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
@@ -65,6 +66,45 @@ four_rooms_more() {
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
   sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=5e-4
 }
+
+
+# ---- learning-rate searches (subsets of the thesis grid R1; 3 seeds per setting; see RESULTS.md) ----
+search_bitflip8() {
+  # At the definitive budget (2000 batches; Table 4.1's search budget is 4000).
+  local env=sb3_hindsight/BitFlipping8-v0 f=benchmarks/results/search/bitflip8 runs=${RUNS_SEARCH:-3} budget=""
+  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --grid learning_rate=5e-3,1e-3,5e-4
+  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --grid learning_rate=5e-3,1e-3,5e-4,1e-4,5e-5
+  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline=True learning_rate=1e-3 \
+    --grid baseline_learning_rate=1e-3,1e-4,1e-5
+  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline=True \
+    --grid learning_rate=5e-3,1e-3 baseline_learning_rate=1e-3,1e-4
+}
+
+# Batch size 16, at the definitive budget (for bit flipping 8 Table 4.1's search budget is the same; elsewhere
+# it is a documented saving). Policy rates first; the baseline rates are searched at the selected policy rate.
+search_bs16() {
+  local runs=${RUNS_SEARCH:-3}
+  for env in ${BS16_ENVS:-sb3_hindsight/BitFlipping8-v0 sb3_hindsight/EmptyRoom-v0}; do
+    local f=benchmarks/results/search/$(slug $env)-bs16
+    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --grid learning_rate=5e-3,1e-3,5e-4
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --grid learning_rate=5e-3,1e-3,5e-4
+  done
+}
+
+# HAC and HAHC on bit flipping 8 (actor rate x critic rate; HAHC's critic rates from R3's low end up).
+search_actor_critics() {
+  local env=sb3_hindsight/BitFlipping8-v0 f=benchmarks/results/search/bitflip8 runs=${RUNS_SEARCH:-3}
+  for critic in mc td; do
+    sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
+      --grid learning_rate=1e-3,5e-4,1e-4 critic_learning_rate=1e-3,1e-4,1e-5
+  done
+  for critic in mc expected_sarsa; do
+    sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
+      --grid learning_rate=1e-3,5e-4 critic_learning_rate=1e-3,1e-5,1e-7
+  done
+}
+
+slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids empty_room_all four_rooms_more)

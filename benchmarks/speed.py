@@ -88,6 +88,7 @@ def seconds_per_batch(
         "MultiInputPolicy",
         env_id,
         batch_size=batch_size,
+        n_envs=batch_size,  # the same envs as A2C: the episodes of one batch run side by side
         seed=0,
         device="cpu",
         policy_kwargs=NET,
@@ -236,22 +237,11 @@ def evaluation_speed(quick: bool) -> dict[str, Any]:
     return result
 
 
-def definitive_run() -> dict[str, Any]:
+def definitive_run(n_envs: int = 1) -> dict[str, Any]:
+    """Wall time and peak RSS of one whole definitive run through the CLI (``n_envs`` 1: the committed config)."""
     with tempfile.TemporaryDirectory() as folder:
-        command = [
-            sys.executable,
-            "-m",
-            "sb3_hindsight",
-            "train",
-            "--algo",
-            "hpg",
-            "--env",
-            "sb3_hindsight/BitFlipping8-v0",
-            "--seed",
-            "0",
-            "-f",
-            folder,
-        ]
+        command = [sys.executable, "-m", "sb3_hindsight", "train", "--algo", "hpg", "--env", "sb3_hindsight/BitFlipping8-v0"]
+        command += ["--seed", "0", "-f", folder] + (["--hyperparams", f"n_envs={n_envs}"] if n_envs != 1 else [])
         start = time.perf_counter()
         # GNU time reports the peak RSS of exactly this process (RUSAGE_CHILDREN would mix in every child so far).
         completed = subprocess.run(["/usr/bin/time", "-f", "%M", *command], check=True, capture_output=True, text=True)
@@ -259,17 +249,23 @@ def definitive_run() -> dict[str, Any]:
     peak_mib = int(completed.stderr.strip().splitlines()[-1]) / 1024
     result = {
         "command": " ".join(command[1:]),
+        "n_envs": n_envs,
         "wall_seconds": wall,
         "peak_rss_mib": peak_mib,
         "n_batches": 2000,
         "n_evaluations": 101,
     }
     print(
-        f"definitive bit flipping 8 run (2000 batches, 101 x 256-episode evaluations): {wall:.1f} s, "
+        f"definitive bit flipping 8 run (2000 batches, 101 x 256-episode evaluations, n_envs={n_envs}): {wall:.1f} s, "
         f"peak RSS {peak_mib:.0f} MiB",
         flush=True,
     )
     return result
+
+
+def median_run(repeats: int, n_envs: int) -> dict[str, Any]:
+    runs = sorted((definitive_run(n_envs) for _ in range(repeats)), key=lambda run: run["wall_seconds"])
+    return runs[len(runs) // 2]
 
 
 def machine() -> dict[str, Any]:
@@ -309,11 +305,19 @@ def targets(result: dict[str, Any]) -> list[str]:
     )
     ratio = result["evaluation"]["ratio_to_floor"]
     lines.append(f"256-episode evaluation / numpy floor = {ratio:.2f} (target <= 2: {_verdict(ratio <= 2, ratio / 2)})")
-    if "definitive_run" in result:
-        wall = result["definitive_run"]["wall_seconds"]
+    for run in result.get("definitive_runs", []):
+        wall = run["wall_seconds"]
         lines.append(
-            f"definitive bit flipping 8 run: {wall:.1f} s (target < 10 s: {_verdict(wall < 10, wall / 10)})"
+            f"definitive bit flipping 8 run, n_envs={run['n_envs']}: {wall:.1f} s "
+            f"(target < 10 s: {_verdict(wall < 10, wall / 10)})"
         )
+    for row in result["per_batch"]:
+        if row["batch_size"] == 16:
+            lines.append(
+                f"{row['env']} bs16: HPG/A2C = {row['HPG'] / row['A2C']:.2f}, not a target this work can meet: HPG "
+                "updates on every (episode, hindsight goal, step) row, up to 8 goals per episode x 16 episodes, so its "
+                "update is that many times A2C's rows, computed at the matmul throughput above"
+            )
     return lines
 
 
@@ -331,7 +335,7 @@ def main() -> None:
     result["goal_scaling"] = goal_scaling(args.quick)
     result["evaluation"] = evaluation_speed(args.quick)
     if not args.skip_run:
-        result["definitive_run"] = definitive_run()
+        result["definitive_runs"] = [median_run(args.repeats, n_envs) for n_envs in (1, 2)]
     result["targets"] = targets(result)
     print("\n".join(result["targets"]))
     out = Path(args.out)

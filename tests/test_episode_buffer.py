@@ -5,7 +5,7 @@ import pytest
 import torch as th
 
 from sb3_hindsight import HPG
-from sb3_hindsight.common.episode_buffer import EpisodeBuffer, hindsight_goals, relabel
+from sb3_hindsight.common.episode_buffer import EpisodeBuffer, hindsight_goals, relabel, unique_rows
 from sb3_hindsight.envs import make_goal_vec_env
 from tests import reference
 
@@ -149,3 +149,12 @@ def test_batched_hpg_loss_matches_loop_over_goals_and_steps():
     )
     expected = reference.surrogate_loss(log_probs, terms, data.goal_alive.numpy())
     assert captured["policy loss"] == pytest.approx(expected, rel=1e-5, abs=1e-7)
+
+
+@pytest.mark.parametrize("shape, high", [((0, 3), 2), ((1, 4), 2), ((40, 8), 2), ((200, 2), 11), ((30, 3), 3)])
+def test_unique_rows_equals_numpy_unique(shape, high):
+    rows = np.random.default_rng(1).integers(0, high, shape).astype(np.float32)
+    expected = np.unique(rows, axis=0)
+    result = unique_rows(rows)
+    assert result.shape == expected.shape
+    np.testing.assert_array_equal(result, expected)

@@ -58,6 +58,27 @@ def test_goal_aware_forward_equals_per_row_forward():
                 assert float(fast[i, g, t]) == pytest.approx(float(expected), abs=1e-6)
 
 
+@pytest.mark.parametrize("lengths", [[4, 1, 3, 4, 2, 1, 4, 1], [4] * 8, [1] * 8])
+def test_goal_log_probs_skips_padding_without_changing_values_or_gradients(lengths):
+    policy = make_policy()
+    policy.MIN_PADDED_ROWS_TO_PACK = 1  # pack whenever there is padding
+    obs, goals, actions = random_episodes(n_episodes=8, n_goals=40)
+    mask = th.arange(4)[None] < th.as_tensor(lengths)[:, None]
+
+    def log_probs_and_grads(action_mask):
+        policy.zero_grad()
+        log_probs = policy.goal_log_probs(obs, goals, actions, action_mask) * mask[:, None]
+        (log_probs * th.linspace(-1, 1, log_probs.numel()).reshape(log_probs.shape)).sum().backward()
+        return log_probs.detach(), [p.grad.clone() for p in policy.actor.parameters()]
+
+    dense, dense_grads = log_probs_and_grads(None)
+    packed, packed_grads = log_probs_and_grads(mask)
+    np.testing.assert_allclose(packed.numpy(), dense.numpy(), rtol=1e-6, atol=1e-6)
+    for packed_grad, dense_grad in zip(packed_grads, dense_grads, strict=True):
+        # float32 sums over a different number of rows: equal up to rounding relative to the gradient's scale
+        np.testing.assert_allclose(packed_grad.numpy(), dense_grad.numpy(), rtol=0, atol=1e-5 * float(dense_grad.abs().max()))
+
+
 def test_numpy_mirror_matches_torch_logits_and_follows_updates():
     policy = make_policy()
     env = make_goal_vec_env(BITS, n_envs=16, seed=3, env_kwargs={"n_bits": 5})

@@ -252,6 +252,22 @@ class EpisodeBuffer:
         return EpisodeBatch(observations, actions, rewards, action_mask, lengths)
 
 
+def unique_rows(rows: np.ndarray) -> np.ndarray:
+    """
+    ``np.unique(rows, axis=0)``: the distinct rows in lexicographic order, several times faster on the few short
+    rows of a batch (``np.unique`` with an axis goes through a structured-dtype view).
+
+    :param rows: ``[N, D]``.
+    :return: ``[M, D]`` distinct rows, sorted.
+    """
+    if len(rows) < 2:
+        return rows.copy()
+    rows = rows[np.lexsort(rows.T[::-1])]
+    distinct = np.ones(len(rows), dtype=bool)
+    distinct[1:] = (rows[1:] != rows[:-1]).any(axis=1)
+    return rows[distinct]
+
+
 def hindsight_goals(batch: EpisodeBatch, max_active_goals: int | None, rng: np.random.Generator) -> np.ndarray:
     """
     The hindsight goal set of a batch: the unique goals achieved after at least one action.
@@ -269,16 +285,15 @@ def hindsight_goals(batch: EpisodeBatch, max_active_goals: int | None, rng: np.r
     goal_shape = achieved.shape[2:]
     flat = achieved.reshape(achieved.shape[0], achieved.shape[1], -1)
     if max_active_goals is None:
-        real = flat[batch.action_mask]
-        goals = np.unique(real, axis=0)
+        goals = unique_rows(flat[batch.action_mask])
     else:
         chosen = []
         for i in range(batch.n_episodes):
-            episode_goals = np.unique(flat[i, : batch.lengths[i]], axis=0)
+            episode_goals = unique_rows(flat[i, : batch.lengths[i]])
             if len(episode_goals) > max_active_goals:
                 episode_goals = episode_goals[rng.choice(len(episode_goals), size=max_active_goals, replace=False)]
             chosen.append(episode_goals)
-        goals = np.unique(np.concatenate(chosen, axis=0), axis=0)
+        goals = unique_rows(np.concatenate(chosen, axis=0))
     return goals.reshape(len(goals), *goal_shape)
 
 

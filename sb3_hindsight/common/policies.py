@@ -224,6 +224,10 @@ class GoalConditionedPolicy(BasePolicy):
     :param use_sde: unused (SB3 compatibility).
     """
 
+    #: goal_log_probs skips padded rows when at least this many would be computed: below that, the indexing
+    #: costs more than the rows it saves (measured: a 2-episode batch gains nothing, 16 episodes up to 1.9x).
+    MIN_PADDED_ROWS_TO_PACK = 256
+
     def __init__(
         self,
         observation_space: spaces.Dict,
@@ -345,19 +349,32 @@ class GoalConditionedPolicy(BasePolicy):
 
         return sample
 
-    def goal_log_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor, actions: th.Tensor) -> th.Tensor:
+    def goal_log_probs(
+        self, obs: dict[str, th.Tensor], goals: th.Tensor, actions: th.Tensor, action_mask: th.Tensor | None = None
+    ) -> th.Tensor:
         """
         ``log pi(a_t | s_t, g)`` for every episode, goal and step in one forward.
 
         :param obs: raw observation dict, each value ``[E, T, ...]`` (the states before each action).
         :param goals: ``[E, G, D]``.
         :param actions: ``[E, T]`` action indices.
+        :param action_mask: ``[E, T]`` real actions: when given and the padding after shorter episodes is large,
+            only the real rows go through the network; padded slots are then 0 (they are masked out downstream).
         :return: ``[E, G, T]``.
         """
-        logits = self.actor.forward_goals(self.preprocess(obs), goals)
-        log_probs = th.log_softmax(logits, dim=-1)
-        index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
-        return log_probs.gather(-1, index).squeeze(-1)
+        n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
+        if n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
+            logits = self.actor.forward_goals(self.preprocess(obs), goals)
+            log_probs = th.log_softmax(logits, dim=-1)
+            index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
+            return log_probs.gather(-1, index).squeeze(-1)
+        # Each real (episode, step) becomes a one-step "episode" with its episode's goals: [R, 1, ...] states.
+        episode_idx, step_idx = action_mask.nonzero(as_tuple=True)
+        rows = {key: value[episode_idx, step_idx].unsqueeze(1) for key, value in obs.items()}
+        row_log_probs = self.goal_log_probs(rows, goals[episode_idx], actions[episode_idx, step_idx].unsqueeze(1))
+        out = row_log_probs.new_zeros(actions.shape[0], goals.shape[1], actions.shape[1])
+        out[episode_idx, :, step_idx] = row_log_probs[..., 0]
+        return out
 
     def goal_action_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
         """

@@ -81,7 +81,7 @@ class _ActorCritic(HindsightAlgorithm):
         :return: ``[E, G', T]`` log-probabilities (with gradient) and ``[E, G', T + 1, n_actions]`` probabilities
             (without) or ``None``.
         """
-        return self.policy.goal_log_probs(data.states, goals, data.actions), None
+        return self.policy.goal_log_probs(data.states, goals, data.actions, data.action_mask), None
 
     def _state_values(self, critic_out: th.Tensor, probs: th.Tensor | None) -> th.Tensor:
         """``V(s_t, g, t)`` ``[E, G', T + 1]`` from the critic's output ``[E, G', T + 1, n_out]``."""

@@ -103,7 +103,7 @@ class HPG(_PolicyGradient):
     def _update(self, data: HindsightData) -> dict[str, float]:
         n_episodes, n_goals = data.actions.shape[0], data.goals.shape[0]
         goals = th.cat([data.goals.unsqueeze(0).expand(n_episodes, -1, -1), data.desired_goals.unsqueeze(1)], dim=1)
-        all_log_probs = self.policy.goal_log_probs(data.states, goals, data.actions)
+        all_log_probs = self.policy.goal_log_probs(data.states, goals, data.actions, data.action_mask)
         log_probs, original_log_probs = all_log_probs[:, :n_goals], all_log_probs[:, n_goals]
         weights = hindsight.hindsight_weights(
             log_probs, original_log_probs, data.action_mask, self.weighted, self.per_decision, self.importance_weights
@@ -139,7 +139,8 @@ class GCPG(_PolicyGradient):
     hindsight = False
 
     def _update(self, data: HindsightData) -> dict[str, float]:
-        log_probs = self.policy.goal_log_probs(data.states, data.desired_goals.unsqueeze(1), data.actions)[:, 0]
+        original_goals = data.desired_goals.unsqueeze(1)
+        log_probs = self.policy.goal_log_probs(data.states, original_goals, data.actions, data.action_mask)[:, 0]
         stats = {}
         values = None
         if self.baseline:
