@@ -2,7 +2,8 @@
 # Reproduction of the thesis tables (batch size 2), in resumable parts: every command below is a
 # `sb3-hindsight sweep` that skips the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (parts: bitflip8 bitflip16 actor_critics grids empty_room_all
-#        search_bitflip8 search_actor_critics search_bs16
+#        search_bitflip8 search_actor_critics search_empty_room search_bs16
+#        search_bs16_baselines bitflip8_b5000 large_envs_reduced
 #        four_rooms_more; default all)
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
@@ -28,11 +29,18 @@ bitflip8() {
 }
 
 actor_critics() {
-  local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS_AC:-5}
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=5e-4
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=5e-4
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
+  # Rates from search_actor_critics: HAC within the thesis's grid for HAC (R1: critic rates down to 1e-5), HAHC within
+  # R3 (down to 1e-7). The -critic1e-6 rows are HAC with a critic rate outside R1, the best of our wider grid.
+  local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS_AC:-10}
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-7
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
+    critic_learning_rate=1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6 \
+    --label HAC_MC-critic1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=1e-3 critic_learning_rate=1e-6 \
+    --label HAC_B-critic1e-6
 }
 
 bitflip16() {
@@ -96,12 +104,73 @@ search_actor_critics() {
   local env=sb3_hindsight/BitFlipping8-v0 f=benchmarks/results/search/bitflip8 runs=${RUNS_SEARCH:-3}
   for critic in mc td; do
     sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
-      --grid learning_rate=1e-3,5e-4,1e-4 critic_learning_rate=1e-3,1e-4,1e-5
+      --grid learning_rate=1e-3,5e-4,1e-4 critic_learning_rate=1e-3,1e-4,1e-5,1e-6,1e-7
   done
   for critic in mc expected_sarsa; do
     sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
-      --grid learning_rate=1e-3,5e-4 critic_learning_rate=1e-3,1e-5,1e-7
+      --grid learning_rate=5e-3,1e-3,5e-4 critic_learning_rate=1e-3,1e-5,1e-6,1e-7
   done
+}
+
+# Empty room: the rates of the variants with a value network of their own (bit flipping 8's do not transfer).
+search_empty_room() {
+  local env=sb3_hindsight/EmptyRoom-v0 f=benchmarks/results/search/emptyroom runs=${RUNS_SEARCH:-3}
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 \
+    --grid baseline_learning_rate=1e-3,1e-4,1e-5,1e-6
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True \
+    --grid learning_rate=1e-3,5e-4 baseline_learning_rate=1e-3,1e-4,1e-5
+  for critic in mc td; do
+    sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
+      --grid learning_rate=1e-3,5e-4 critic_learning_rate=1e-4,1e-5,1e-6
+  done
+}
+
+# FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 2000 of the thesis's 40000 batches at batch size 2, 21
+# evaluations (every 100 batches) of 64 / 60 episodes instead of 101 of 512 / 240, one run per cell instead of
+# 10. The full-budget commands (GPU machine) are in benchmarks/large_envs.py's docstring.
+large_envs_reduced() {
+  local runs=${RUNS_LARGE:-1} budget="--n-batches 2000 --eval-freq 100"
+  for algo in hpg gcpg; do
+    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --runs "$runs" -f benchmarks/results/reduced/fetchpush \
+      $budget --eval-episodes 64
+    sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --runs "$runs" -f benchmarks/results/reduced/mspacman \
+      $budget --eval-episodes 60
+  done
+}
+
+# Batch size 16, baselines: at the policy rate the search above selected (1e-3 for HPG and GCPG on both envs).
+search_bs16_baselines() {
+  local runs=${RUNS_SEARCH:-3}
+  for env in ${BS16_ENVS:-sb3_hindsight/BitFlipping8-v0 sb3_hindsight/EmptyRoom-v0}; do
+    local f=benchmarks/results/search/$(slug $env)-bs16
+    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 \
+      --grid baseline_learning_rate=1e-3,1e-4,1e-5
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 \
+      --grid baseline_learning_rate=1e-3,1e-4,1e-5
+  done
+}
+
+# Bit flipping 8 at batch size 2 with the original HPG code's budget for this cell (its example config: 5000
+# batches, an evaluation every 50) instead of Table 4.1's 2000 / 20: the thesis's numbers for this cell match this
+# budget (see RESULTS.md). Labels end in -b5000, so the reports and tables keep them apart from the Table 4.1 rows.
+bitflip8_b5000() {
+  local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8-b5000 runs=${RUNS_B5000:-10}
+  local budget="--n-batches 5000 --eval-freq 50"
+  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=1e-3 --label HPG-b5000
+  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=5e-4 --label GCPG-b5000
+  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --label HPG+B-b5000 \
+    --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
+  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \
+    --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
+  runs=${RUNS_B5000_AC:-5}
+  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-b5000 \
+    --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-b5000 \
+    --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$runs" -f $f $budget --label HAHC_MC-b5000 \
+    --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-7
+  sweep --algo hahc --env $env --runs "$runs" -f $f $budget --label HAHC_B-b5000 \
+    --hyperparams critic=expected_sarsa learning_rate=1e-3 critic_learning_rate=1e-6
 }
 
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
@@ -109,4 +178,5 @@ slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids empty_room_all four_rooms_more)
 for part in "${parts[@]}"; do "$part"; done
-for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done
+# NO_REPORTS=1 skips the reports (when parts run one after another).
+[ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

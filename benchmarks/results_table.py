@@ -55,6 +55,40 @@ THESIS = {
         "HAHC_B": (9.04, 0.07),
     },
 }
+# Thesis Table 4.3, batch size 16 (the HPG/GCPG family; 20 runs).
+THESIS_BS16 = {
+    "sb3_hindsight/BitFlipping8-v0": {
+        "HPG": (4.72, 0.02),
+        "GCPG": (3.44, 0.30),
+        "HPG+B": (4.04, 0.10),
+        "GCPG+B": (3.31, 0.58),
+    },
+    "sb3_hindsight/BitFlipping16-v0": {
+        "HPG": (7.39, 0.24),
+        "GCPG": (0.00, 0.00),
+        "HPG+B": (6.09, 0.29),
+        "GCPG+B": (0.00, 0.00),
+    },
+    "sb3_hindsight/EmptyRoom-v0": {
+        "HPG": (16.83, 0.84),
+        "GCPG": (10.96, 1.24),
+        "HPG+B": (17.12, 0.44),
+        "GCPG+B": (10.68, 1.36),
+    },
+    "sb3_hindsight/FourRooms-v0": {"HPG": (8.75, 0.12), "GCPG": (6.12, 0.54), "HPG+B": (8.08, 0.18), "GCPG+B": (6.61, 0.49)},
+}
+# Thesis Table 4.3, Ms. Pac-man and FetchPush (10 runs, Table 4.2's budgets): {batch size: {label: (mean, std)}}.
+THESIS_LARGE = {
+    "sb3_hindsight/MsPacmanGoal-v0": {
+        2: {"HPG": (6.58, 1.96), "GCPG": (5.29, 1.67)},
+        16: {"HPG": (6.80, 0.64), "GCPG": (6.92, 0.58)},
+    },
+    "sb3_hindsight/FetchPushDiscrete-v0": {
+        2: {"HPG": (6.10, 0.34), "GCPG": (3.48, 0.15)},
+        16: {"HPG": (13.15, 0.40), "GCPG": (4.42, 0.28)},
+    },
+}
+LARGE_BUDGET = {2: 40000, 16: 12500}  # thesis training batches (Table 4.2)
 OPTIMUM = {
     "sb3_hindsight/BitFlipping8-v0": 4.992,
     "sb3_hindsight/BitFlipping16-v0": 9.000,
@@ -70,48 +104,76 @@ DQN_HER_KNOWN = {
 }
 
 
-def load_cells() -> dict[tuple[str, str], dict]:
-    """Best setting per (env, label) of batch size 2 from every report under benchmarks/results/."""
-    cells: dict[tuple[str, str], dict] = {}
+def load_cells() -> dict[tuple[str, str, int], dict]:
+    """Best setting per (env, label, batch size) from every report under benchmarks/results/ (searches left out)."""
+    cells: dict[tuple[str, str, int], dict] = {}
     for path in sorted(RESULTS.glob("*/*/report/results.json")) + sorted(RESULTS.glob("*/report/results.json")):
         if "search" in path.parts:
             continue
         for entry in json.loads(path.read_text()):
-            if not entry.get("best") or entry.get("batch_size") != 2:
+            if not entry.get("best"):
                 continue
-            key = (entry["env_id"], entry["label"])
+            key = (entry["env_id"], entry["label"], int(entry["batch_size"]))
             if key not in cells or entry["mean"] > cells[key]["mean"]:
                 cells[key] = {**entry, "report": str(path.parent.relative_to(RESULTS))}
     return cells
 
 
-def table(cells: dict[tuple[str, str], dict]) -> str:
-    lines = [
-        "| environment | algorithm | ours (mean ± std) | runs | thesis (20 runs) | difference | settings | report |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    labels = ["HPG", "GCPG", "HPG+B", "GCPG+B", "HAC_MC", "HAC_B", "HAHC_MC", "HAHC_B"]
-    for env_id in THESIS:
-        extra = sorted(label for (env, label) in cells if env == env_id and label not in labels)
+BUDGET_SUFFIX = "-b5000"
+LABELS = ["HPG", "GCPG", "HPG+B", "GCPG+B", "HAC_MC", "HAC_B", "HAHC_MC", "HAHC_B"]
+HEADER = [
+    "| environment | algorithm | ours (mean ± std) | runs | thesis (mean ± std) | difference | settings | report |",
+    "|---|---|---|---|---|---|---|---|",
+]
+
+
+def _row(
+    env_id: str, label: str, ours: dict | None, thesis: tuple[float, float] | None, thesis_runs: int, note: str = ""
+) -> str:
+    thesis_text = f"{thesis[0]:.2f} ± {thesis[1]:.2f}" if thesis else "—"
+    if ours is None:
+        return f"| {env_id} | {label} | not run | 0 | {thesis_text} | | | |"
+    runs = len(ours["runs"])
+    marker = "" if runs >= thesis_runs else " (fewer runs)"
+    difference = f"{ours['mean'] - thesis[0]:+.2f}" if thesis and not note else ""
+    hyper = _hyper(ours)
+    return (
+        f"| {env_id} | {label} | {ours['mean']:.2f} ± {ours['std']:.2f}{note} | {runs}{marker} | {thesis_text} | "
+        f"{difference} | {hyper} | [{ours['report']}]({ours['report']}/report.md) |"
+    )
+
+
+def table(cells: dict[tuple[str, str, int], dict], batch_size: int = 2) -> str:
+    """Tables 4.1's environments at one batch size: every thesis cell, then our extra rows (ablations, DQN + HER)."""
+    thesis_table = THESIS if batch_size == 2 else THESIS_BS16
+    lines = list(HEADER)
+    for env_id, thesis_cells in thesis_table.items():
+        labels = [label for label in LABELS if label in thesis_cells]
+        extra = sorted(label for (env, label, bs) in cells if env == env_id and bs == batch_size and label not in labels)
         for label in labels + extra:
-            ours = cells.get((env_id, label))
-            thesis = THESIS[env_id].get(label)
-            thesis_text = f"{thesis[0]:.2f} ± {thesis[1]:.2f}" if thesis else "—"
-            if ours is None:
-                if thesis:
-                    lines.append(f"| {env_id} | {label} | not run yet | 0 | {thesis_text} | | | |")
+            ours = cells.get((env_id, label, batch_size))
+            if ours is None and label not in thesis_cells:
                 continue
-            runs = len(ours["runs"])
-            marker = "" if runs >= THESIS_SEEDS else " (fewer runs)"
-            difference = f"{ours['mean'] - thesis[0]:+.2f}" if thesis else ""
-            hyper = ", ".join(f"{k}={v}" for k, v in sorted(ours.get("hyperparams_varied", {}).items())) or _hyper(ours)
-            lines.append(
-                f"| {env_id} | {label} | {ours['mean']:.2f} ± {ours['std']:.2f} | {runs}{marker} | {thesis_text} | "
-                f"{difference} | {hyper} | [{ours['report']}]({ours['report']}/report.md) |"
-            )
-        known = DQN_HER_KNOWN[env_id]
+            # "<label>-b5000": the same algorithm at the original code's budget, beside the thesis's cell
+            lines.append(_row(env_id, label, ours, thesis_cells.get(label.removesuffix(BUDGET_SUFFIX)), THESIS_SEEDS))
         lines.append(f"| {env_id} | optimum | {OPTIMUM[env_id]:.2f} | | | | | |")
-        lines.append(f"| {env_id} | DQN+HER (issue 7's figure) | {known:.2f} | 2-3 | | | | |")
+        if batch_size == 2:
+            lines.append(f"| {env_id} | DQN+HER (issue 7's figure) | {DQN_HER_KNOWN[env_id]:.2f} | 2-3 | | | | |")
+    return "\n".join(lines)
+
+
+def large_table(cells: dict[tuple[str, str, int], dict]) -> str:
+    """FetchPush and Ms. Pac-man: our reduced-budget runs beside the thesis's full-budget numbers (not comparable)."""
+    lines = list(HEADER)
+    for env_id, per_batch_size in THESIS_LARGE.items():
+        for batch_size, thesis_cells in per_batch_size.items():
+            for label, thesis in thesis_cells.items():
+                ours = cells.get((env_id, label, batch_size))
+                note = ""
+                if ours is not None:
+                    n_batches = ours["config"]["n_batches"]
+                    note = f" (REDUCED: {n_batches} of {LARGE_BUDGET[batch_size]} batches)"
+                lines.append(_row(f"{env_id} bs{batch_size}", label, ours, thesis, 10, note))
     return "\n".join(lines)
 
 
@@ -129,26 +191,21 @@ def _hyper(entry: dict) -> str:
     return ", ".join(parts)
 
 
-def rst_table(cells: dict[tuple[str, str], dict]) -> str:
-    """The same cells as a Sphinx list-table, with the learning curves of every report, for docs/guide/results.rst."""
-    rows = [line.strip("|").split("|") for line in table(cells).splitlines()[2:]]
-    out = [
-        ".. list-table:: Our average performance (batch size 2) beside the thesis's",
-        "   :header-rows: 1",
-        "",
-        "   * - environment",
-        "     - algorithm",
-        "     - ours (mean ± std)",
-        "     - runs",
-        "     - thesis (20 runs)",
-        "     - difference",
-        "     - settings",
-    ]
-    for row in rows:
-        for i, cell in enumerate(row[:7]):
-            bullet = "* -" if i == 0 else "  -"
-            out.append(f"   {bullet} {cell.strip()}".rstrip())
-    out.append("")
+def rst_table(cells: dict[tuple[str, str, int], dict]) -> str:
+    """The same cells as Sphinx list-tables, with the learning curves of every report, for docs/guide/results.rst."""
+    out: list[str] = []
+    sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2))]
+    sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16)))
+    sections.append(("FetchPush and Ms. Pac-man: reduced budgets (CPU) beside the thesis's full budgets", large_table(cells)))
+    columns = ["environment", "algorithm", "ours (mean ± std)", "runs", "thesis (mean ± std)", "difference", "settings"]
+    for title, markdown in sections:
+        out += [f".. list-table:: {title}", "   :header-rows: 1", ""]
+        out += [("   * - " if i == 0 else "     - ") + column for i, column in enumerate(columns)]
+        for line in markdown.splitlines()[2:]:
+            row = line.strip("|").split("|")
+            for i, cell in enumerate(row[: len(columns)]):
+                out.append(f"   {'* -' if i == 0 else '  -'} {cell.strip()}".rstrip())
+        out.append("")
     for png in sorted(RESULTS.glob("**/report/learning_curves_*.png")):
         if "search" in png.parts:
             continue
@@ -162,7 +219,12 @@ def main() -> None:
     cells = load_cells()
     text = (RESULTS / "RESULTS.header.md").read_text() if (RESULTS / "RESULTS.header.md").exists() else ""
     out = RESULTS / "RESULTS.md"
-    out.write_text(f"{text}\n## Average performance, batch size 2\n\n{table(cells)}\n")
+    out.write_text(
+        f"{text}\n## Average performance, batch size 2\n\n{table(cells, 2)}\n"
+        f"\n## Average performance, batch size 16 (HPG/GCPG family)\n\n{table(cells, 16)}\n"
+        f"\n## FetchPush and Ms. Pac-man (reduced budgets; the thesis's numbers are for the full budgets)\n\n"
+        f"{large_table(cells)}\n"
+    )
     docs = Path(__file__).parent.parent / "docs" / "guide" / "results_ours.rst"
     docs.write_text(rst_table(cells))
     print(f"wrote {out} and {docs}")

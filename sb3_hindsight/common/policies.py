@@ -211,6 +211,8 @@ class GoalConditionedPolicy(BasePolicy):
     :param weight_init: ``"truncated_normal"`` (thesis, grid and bit flipping), ``"glorot"`` (FetchPush,
         Ms. Pac-man) or ``"default"``.
     :param init_std: std of the truncated normal initialisation.
+    :param critic_init_std: std of the critic's truncated normal initialisation (default: ``init_std``, as the
+        thesis says; the original HPG code initialises its value baseline with 0.001).
     :param features_extractor_class: extractor of (state, goal); a goal-aware one is reused across goals.
     :param features_extractor_kwargs: its keyword arguments.
     :param normalize_images: divide uint8 images by 255 before the extractor.
@@ -237,6 +239,7 @@ class GoalConditionedPolicy(BasePolicy):
         activation_fn: type[nn.Module] = nn.Tanh,
         weight_init: str = "truncated_normal",
         init_std: float = 0.01,
+        critic_init_std: float | None = None,
         features_extractor_class: type[BaseFeaturesExtractor] = GoalMlpExtractor,
         features_extractor_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
@@ -264,6 +267,7 @@ class GoalConditionedPolicy(BasePolicy):
         self.activation_fn = activation_fn
         self.weight_init = weight_init
         self.init_std = init_std
+        self.critic_init_std = critic_init_std
         self.critic_kind = critic
         self.critic_learning_rate = critic_learning_rate
         self.time_scale = time_scale
@@ -286,7 +290,7 @@ class GoalConditionedPolicy(BasePolicy):
             self.critic = GoalConditionedNetwork(
                 self.make_features_extractor(), n_outputs, self.critic_net_arch, activation_fn, time_input=True
             )
-            init_weights(self.critic, weight_init, init_std)
+            init_weights(self.critic, weight_init, init_std if critic_init_std is None else critic_init_std)
             self.critic_optimizer = self.optimizer_class(
                 self.critic.parameters(), lr=critic_learning_rate, **self.optimizer_kwargs
             )
@@ -298,6 +302,7 @@ class GoalConditionedPolicy(BasePolicy):
             activation_fn=self.activation_fn,
             weight_init=self.weight_init,
             init_std=self.init_std,
+            critic_init_std=self.critic_init_std,
             features_extractor_class=self.features_extractor_class,
             features_extractor_kwargs=self.features_extractor_kwargs,
             critic=self.critic_kind,
