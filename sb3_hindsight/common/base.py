@@ -219,9 +219,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         :return: ``False`` if a callback stopped training.
         """
         assert self._last_obs is not None, "No previous observation was provided"
-        self.policy.set_training_mode(False)
         callback.on_rollout_start()
-        sample_actions = self.policy.action_sampler()
+        sample_actions = self.policy.action_sampler()  # puts a torch-sampling policy in evaluation mode
         while not rollout_buffer.full:
             actions = sample_actions(self._last_obs)  # type: ignore[arg-type]
             new_obs, rewards, dones, infos = env.step(actions)

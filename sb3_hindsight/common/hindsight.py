@@ -212,11 +212,10 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
     :param action_mask: ``[E, T]`` real actions.
     :return: scalar tensor in ``[1, E]`` (0 for an empty batch).
     """
+    squares = (weights * weights).sum(0)
     total = weights.sum(0)
-    squares = (weights**2).sum(0)
-    valid = squares > 0
-    per_slot = th.where(valid, total**2 / squares.clamp_min(th.finfo(weights.dtype).tiny), 0.0)
-    return per_slot.sum() / valid.sum().clamp_min(1)
+    per_slot = total * total / squares.clamp_min(th.finfo(weights.dtype).tiny)  # 0 where every weight is 0
+    return per_slot.sum() / (squares > 0).sum().clamp_min(1)
 
 
 # ---------------------------------------------------------------------------------------------------------------

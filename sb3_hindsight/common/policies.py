@@ -335,6 +335,17 @@ class GoalConditionedPolicy(BasePolicy):
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         return self(observation, deterministic)
 
+    def set_training_mode(self, mode: bool) -> None:
+        """
+        Put the policy in training or evaluation mode; nothing to do when it already is in that mode.
+
+        :param mode: ``True`` for training.
+        """
+        # Called around every batch; nn.Module.train walks every submodule, which costs more than the mode is
+        # worth here (these networks behave the same in both modes).
+        if mode != self.training:
+            super().set_training_mode(mode)
+
     def action_sampler(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
         """
         A function from raw VecEnv observations to sampled actions, for collecting one batch: the numpy mirror of
@@ -346,7 +357,8 @@ class GoalConditionedPolicy(BasePolicy):
             self._mirror = NumpyMlpActor.from_network(self.actor, int(self.action_space.n))  # type: ignore[attr-defined]
             self._mirror_key = key
         if self._mirror is not None and self.device.type == "cpu":
-            return self._mirror.sample
+            return self._mirror.sample  # numpy arithmetic: the modules' train/eval mode plays no part
+        self.set_training_mode(False)
 
         def sample(obs: dict[str, np.ndarray]) -> np.ndarray:
             with th.inference_mode():
