@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Reproduction of the thesis tables (batch size 2), in resumable parts: every command below is a
-# `sb3-hindsight sweep` that skips the runs it already finished, so the script can be stopped and re-run.
-# Usage: bash benchmarks/reproduce.sh [PART ...]   (parts: bitflip8 bitflip16 actor_critics grids empty_room_all
-#        search_bitflip8 search_actor_critics search_empty_room search_bs16
-#        search_bs16_baselines bitflip8_b5000 large_envs_reduced
-#        four_rooms_more; default all)
+# Reproduction of the thesis tables, in resumable parts: every command below is a `sb3-hindsight sweep` that skips
+# the runs it already finished, so the script can be stopped and re-run.
+# Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
+#   searches:    search_bitflip8 search_actor_critics search_empty_room search_bs16 search_bs16_baselines
+#   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 large_envs_reduced
+# Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
 # see benchmarks/results/RESULTS.md). Seeds: as many as CPU time allowed on a 2-core machine, marked in the
@@ -17,7 +17,7 @@ TORCH_INIT="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, wei
 sweep() { eval sb3-hindsight sweep --workers "$WORKERS" "$@"; }
 
 bitflip8() {
-  local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS:-10}
+  local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS:-20}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
@@ -43,38 +43,73 @@ actor_critics() {
     --label HAC_B-critic1e-6
 }
 
+# HPG+B / GCPG+B / HAC rates: bit flipping 8's search for bit flipping 16, empty room's for both grid worlds (within
+# the thesis's grid R1; HAHC's critic within R3). Settings outside R1 that our wider grid found better are extra rows.
 bitflip16() {
   local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-2}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
-}
-
-grids() {
-  local runs=${RUNS_GRID:-3}
-  for env in sb3_hindsight/EmptyRoom-v0 sb3_hindsight/FourRooms-v0; do
-    local f=$OUT/$(basename $env -v0 | tr '[:upper:]' '[:lower:]')
-    sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
-    sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
-    sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
-  done
-}
-
-empty_room_all() {
-  local env=sb3_hindsight/EmptyRoom-v0 f=$OUT/emptyroom runs=${RUNS_GRID:-3}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=5e-4
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=5e-4
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
+    critic_learning_rate=1e-6
 }
 
-four_rooms_more() {
-  local env=sb3_hindsight/FourRooms-v0 f=$OUT/fourrooms runs=${RUNS_GRID:-3}
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=5e-4
+# Both grid worlds, every algorithm of the thesis tables (batch size 2).
+grid_world() {
+  local env=$1 f=$2 runs=$3
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 \
+    critic_learning_rate=1e-7
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-3
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
 }
 
+empty_room() {
+  local env=sb3_hindsight/EmptyRoom-v0 f=$OUT/emptyroom
+  grid_world $env $f ${RUNS_GRID:-10}
+  # Outside R1 (the searches' best): not run as definitive cells yet (CPU time); RUNS_GRID_EXTRA=5 runs them.
+  local runs=${RUNS_GRID_EXTRA:-0}
+  [ "$runs" -gt 0 ] || return 0
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-6 \
+    --label HPG+B-baseline1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6 \
+    --label HAC_MC-critic1e-6
+}
+
+four_rooms() {
+  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-2}
+}
+
+# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines.
+bs16() {
+  local runs=${RUNS_BS16:-10}
+  # env:results folder:HPG+B baseline rate:GCPG+B baseline rate (policy rate 1e-3 everywhere)
+  for target in sb3_hindsight/BitFlipping8-v0:bitflip8:1e-5:1e-5 sb3_hindsight/EmptyRoom-v0:emptyroom:1e-5:1e-4; do
+    IFS=: read -r env folder hpg_b gcpg_b <<< "$target"
+    local f=$OUT/$folder
+    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+    sweep --algo hpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $f --hyperparams baseline=True \
+      learning_rate=1e-3 baseline_learning_rate=$hpg_b
+    sweep --algo gcpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $f --hyperparams baseline=True \
+      learning_rate=1e-3 baseline_learning_rate=$gcpg_b
+  done
+  # The other two envs: HPG and GCPG only, at bit flipping 8's rates (no search there), fewer runs.
+  runs=${RUNS_BS16_OTHER:-1}
+  for target in sb3_hindsight/BitFlipping16-v0:bitflip16 sb3_hindsight/FourRooms-v0:fourrooms; do
+    local env=${target%%:*} f=$OUT/${target##*:}
+    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+  done
+}
 
 # ---- learning-rate searches (subsets of the thesis grid R1; 3 seeds per setting; see RESULTS.md) ----
 search_bitflip8() {
@@ -125,11 +160,11 @@ search_empty_room() {
   done
 }
 
-# FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 2000 of the thesis's 40000 batches at batch size 2, 21
-# evaluations (every 100 batches) of 64 / 60 episodes instead of 101 of 512 / 240, one run per cell instead of
+# FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2, 21
+# evaluations (every 50 batches) of 64 / 60 episodes instead of 101 of 512 / 240, one run per cell instead of
 # 10. The full-budget commands (GPU machine) are in benchmarks/large_envs.py's docstring.
 large_envs_reduced() {
-  local runs=${RUNS_LARGE:-1} budget="--n-batches 2000 --eval-freq 100"
+  local runs=${RUNS_LARGE:-1} budget="--n-batches 1000 --eval-freq 50"
   for algo in hpg gcpg; do
     sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --runs "$runs" -f benchmarks/results/reduced/fetchpush \
       $budget --eval-episodes 64
@@ -162,7 +197,8 @@ bitflip8_b5000() {
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
-  runs=${RUNS_B5000_AC:-5}
+  runs=${RUNS_B5000_AC:-0}  # HAC/HAHC at this budget: not run yet (CPU time); RUNS_B5000_AC=3 runs them
+  [ "$runs" -gt 0 ] || return 0
   sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-b5000 \
     --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
   sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-b5000 \
@@ -176,7 +212,8 @@ bitflip8_b5000() {
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(bitflip8 bitflip16 actor_critics grids empty_room_all four_rooms_more)
+[ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_bs16 search_bs16_baselines
+  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done
