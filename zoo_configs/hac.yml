@@ -11,8 +11,8 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
-# Learning rates: HAHC's critic rate is the low end of R3 (larger rates did worse, see benchmarks/results/RESULTS.md);
-#   the other rates are not searched yet (5e-4). Search with --grid learning_rate=R1 critic_learning_rate=R3.
+# Learning rates: the searches of benchmarks/results/search/ (bit flipping 8, empty room; a subset of R1 with critic
+#   rates down to 1e-7, 3 seeds): the best within R1 is 5e-4 / 1e-5 on both; other envs reuse it (RESULTS.md).
 #   (search: --grid learning_rate=R1 critic_learning_rate=R3, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}, R3 = {1,5} x 10^-{2..7}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
@@ -27,7 +27,9 @@ common: &common
   n_eval_episodes: 256
   learning_rate: !!float 5e-4
   critic: mc
-  critic_learning_rate: !!float 5e-4
+  # Selected by the searches on bit flipping 8 and empty room within the thesis's grid R1 (both: 5e-4 / 1e-5);
+  # a critic rate of 1e-6, outside R1, did better on both (benchmarks/results/RESULTS.md).
+  critic_learning_rate: !!float 1e-5
   max_active_goals: 8
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8

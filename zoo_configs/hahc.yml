@@ -12,8 +12,8 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
-# Learning rates: HAHC's critic rate is the low end of R3 (larger rates did worse, see benchmarks/results/RESULTS.md);
-#   the other rates are not searched yet (5e-4). Search with --grid learning_rate=R1 critic_learning_rate=R3.
+# Learning rates: bit flipping 8's search (benchmarks/results/search/bitflip8, 3 seeds): see critic_learning_rate
+#   below; the other envs are not searched yet (RESULTS.md).
 #   (search: --grid learning_rate=R1 critic_learning_rate=R3, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}, R3 = {1,5} x 10^-{2..7}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
@@ -28,7 +28,9 @@ common: &common
   n_eval_episodes: 256
   learning_rate: !!float 5e-4
   critic: mc
-  critic_learning_rate: !!float 1e-7  # the low end of R3: larger rates did worse (RESULTS.md)
+  # The low end of R3. Bit flipping 8's search selected learning_rate 1e-3 with critic 1e-7 (critic="mc") or 1e-6
+  # (critic="expected_sarsa"); the grid worlds ran at 5e-4 / 1e-7, not searched (benchmarks/results/RESULTS.md).
+  critic_learning_rate: !!float 1e-7
   max_active_goals: 8
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
