@@ -215,6 +215,39 @@ def rst_table(cells: dict[tuple[str, str, int], dict]) -> str:
     return "\n".join(out) + "\n"
 
 
+README_START, README_END = "<!-- results-table:start -->", "<!-- results-table:end -->"
+ENV_NAMES = {
+    "sb3_hindsight/BitFlipping8-v0": "bit flipping 8",
+    "sb3_hindsight/BitFlipping16-v0": "bit flipping 16",
+    "sb3_hindsight/EmptyRoom-v0": "empty room",
+    "sb3_hindsight/FourRooms-v0": "four rooms",
+}
+
+
+def readme_table(cells: dict[tuple[str, str, int], dict]) -> str:
+    """Compact batch-size-2 table for README.md: ours (runs) over the thesis's number, per cell."""
+    lines = ["| env | " + " | ".join(LABELS) + " | DQN+HER (SB3) | optimum |", "|---" * (len(LABELS) + 3) + "|"]
+    for env_id, name in ENV_NAMES.items():
+        row = [name]
+        for label in LABELS:
+            ours, thesis = cells.get((env_id, label, 2)), THESIS[env_id][label][0]
+            row.append(f"{ours['mean']:.2f} ({len(ours['runs'])}) / {thesis:.2f}" if ours else f"— / {thesis:.2f}")
+        dqn = cells.get((env_id, "DQN+HER", 2))
+        row.append(f"{dqn['mean']:.2f} ({len(dqn['runs'])})" if dqn else f"{DQN_HER_KNOWN[env_id]:.2f} (issue 7)")
+        row.append(f"{OPTIMUM[env_id]:.2f}")
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines)
+
+
+def update_readme(cells: dict[tuple[str, str, int], dict], readme: Path) -> None:
+    text = readme.read_text()
+    if README_START not in text or README_END not in text:
+        return
+    head, rest = text.split(README_START, 1)
+    _, tail = rest.split(README_END, 1)
+    readme.write_text(f"{head}{README_START}\n{readme_table(cells)}\n{README_END}{tail}")
+
+
 def main() -> None:
     cells = load_cells()
     text = (RESULTS / "RESULTS.header.md").read_text() if (RESULTS / "RESULTS.header.md").exists() else ""
@@ -227,7 +260,9 @@ def main() -> None:
     )
     docs = Path(__file__).parent.parent / "docs" / "guide" / "results_ours.rst"
     docs.write_text(rst_table(cells))
-    print(f"wrote {out} and {docs}")
+    readme = Path(__file__).parent.parent / "README.md"
+    update_readme(cells, readme)
+    print(f"wrote {out}, {docs} and the table of {readme.name}")
 
 
 if __name__ == "__main__":
