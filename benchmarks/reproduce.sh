@@ -74,7 +74,7 @@ grid_world() {
 
 empty_room() {
   local env=sb3_hindsight/EmptyRoom-v0 f=$OUT/emptyroom
-  grid_world $env $f ${RUNS_GRID:-10}
+  grid_world $env $f ${RUNS_GRID:-5}
   # Outside R1 (the searches' best): not run as definitive cells yet (CPU time); RUNS_GRID_EXTRA=5 runs them.
   local runs=${RUNS_GRID_EXTRA:-0}
   [ "$runs" -gt 0 ] || return 0
@@ -90,20 +90,23 @@ four_rooms() {
 
 # Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines.
 bs16() {
-  local runs=${RUNS_BS16:-10}
+  local runs=${RUNS_BS16:-10} targets="sb3_hindsight/BitFlipping8-v0:bitflip8:1e-5:1e-5 sb3_hindsight/EmptyRoom-v0:emptyroom:1e-5:1e-4"
   # env:results folder:HPG+B baseline rate:GCPG+B baseline rate (policy rate 1e-3 everywhere)
-  for target in sb3_hindsight/BitFlipping8-v0:bitflip8:1e-5:1e-5 sb3_hindsight/EmptyRoom-v0:emptyroom:1e-5:1e-4; do
+  for target in $targets; do
+    IFS=: read -r env folder _ _ <<< "$target"
+    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $OUT/$folder --hyperparams learning_rate=1e-3
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $OUT/$folder --hyperparams learning_rate=1e-3
+  done
+  for target in $targets; do
     IFS=: read -r env folder hpg_b gcpg_b <<< "$target"
-    local f=$OUT/$folder
-    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
-    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
-    sweep --algo hpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $f --hyperparams baseline=True \
+    sweep --algo hpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $OUT/$folder --hyperparams baseline=True \
       learning_rate=1e-3 baseline_learning_rate=$hpg_b
-    sweep --algo gcpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $f --hyperparams baseline=True \
+    sweep --algo gcpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $OUT/$folder --hyperparams baseline=True \
       learning_rate=1e-3 baseline_learning_rate=$gcpg_b
   done
   # The other two envs: HPG and GCPG only, at bit flipping 8's rates (no search there), fewer runs.
-  runs=${RUNS_BS16_OTHER:-1}
+  runs=${RUNS_BS16_OTHER:-0}  # not run yet (CPU time); RUNS_BS16_OTHER=2 runs them
+  [ "$runs" -gt 0 ] || return 0
   for target in sb3_hindsight/BitFlipping16-v0:bitflip16 sb3_hindsight/FourRooms-v0:fourrooms; do
     local env=${target%%:*} f=$OUT/${target##*:}
     sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
@@ -193,6 +196,7 @@ bitflip8_b5000() {
   local budget="--n-batches 5000 --eval-freq 50"
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=1e-3 --label HPG-b5000
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=5e-4 --label GCPG-b5000
+  runs=${RUNS_B5000_B:-5}
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --label HPG+B-b5000 \
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \

@@ -1,0 +1,32 @@
+config:
+  algo: gcpg
+  env_id: sb3_hindsight/BitFlipping8-v0
+  seed: 2
+  n_batches: 5000
+  eval_freq: 50
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')
+    learning_rate: 0.001
+    baseline: true
+    baseline_learning_rate: 0.001
+    batch_size: 2
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: GCPG+B-b5000
+  config_key: sb3_hindsight/BitFlipping8-v0
+seed: 2
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 0a48de70c05e64406feca51267b61cfaa408c7aa
+  dirty: true
+label: GCPG+B-b5000
+setting_hash: 4521ffaf87ed
+run_hash: 9b25311c2087
