@@ -105,8 +105,7 @@ bs16() {
       learning_rate=1e-3 baseline_learning_rate=$gcpg_b
   done
   # The other two envs: HPG and GCPG only, at bit flipping 8's rates (no search there), fewer runs.
-  runs=${RUNS_BS16_OTHER:-0}  # not run yet (CPU time); RUNS_BS16_OTHER=2 runs them
-  [ "$runs" -gt 0 ] || return 0
+  runs=${RUNS_BS16_OTHER:-1}
   for target in sb3_hindsight/BitFlipping16-v0:bitflip16 sb3_hindsight/FourRooms-v0:fourrooms; do
     local env=${target%%:*} f=$OUT/${target##*:}
     sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
