@@ -2,7 +2,8 @@
 # Reproduction of the thesis tables, in resumable parts: every command below is a `sb3-hindsight sweep` that skips
 # the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
-#   searches:    search_bitflip8 search_actor_critics search_empty_room search_bs16 search_bs16_baselines
+#   searches:    search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
+#                search_bs16_baselines
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 large_envs_reduced
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
 #
@@ -162,6 +163,15 @@ search_empty_room() {
   done
 }
 
+# HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
+search_hpgb_policy_rate() {
+  local runs=${RUNS_SEARCH:-3}
+  for target in sb3_hindsight/BitFlipping8-v0:bitflip8 sb3_hindsight/EmptyRoom-v0:emptyroom; do
+    sweep --algo hpg --env ${target%%:*} --runs "$runs" -f benchmarks/results/search/${target##*:} \
+      --hyperparams baseline=True --grid learning_rate=5e-4,1e-4 baseline_learning_rate=1e-3,1e-4,1e-5
+  done
+}
+
 # FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2, 21
 # evaluations (every 50 batches) of 64 / 60 episodes instead of 101 of 512 / 240, one run per cell instead of
 # 10. The full-budget commands (GPU machine) are in benchmarks/large_envs.py's docstring.
@@ -215,7 +225,7 @@ bitflip8_b5000() {
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_bs16 search_bs16_baselines
+[ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16 search_bs16_baselines
   bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).

@@ -21,8 +21,10 @@ SETTINGS = [
     (HAHC, {"critic": "mc"}),
     (HAHC, {"critic": "mc", "correct_first_action": True}),
     (HAHC, {"critic": "expected_sarsa"}),
+    (HAHC, {"critic": "expected_sarsa", "policy_kwargs": {"probability_floor": 1e-3}}),
+    (HAC, {"critic": "td", "policy_kwargs": {"probability_floor": 1e-3}}),
 ]
-IDS = ["hac-mc", "hac-td", "hahc-mc", "hahc-mc-first", "hahc-es"]
+IDS = ["hac-mc", "hac-td", "hahc-mc", "hahc-mc-first", "hahc-es", "hahc-es-floor", "hac-td-floor"]
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -259,7 +261,8 @@ def parameters(model) -> np.ndarray:
 
 def make(algo, kwargs, seed=0, **extra):
     env = make_goal_vec_env(BITS, n_envs=2, seed=seed, env_kwargs={"n_bits": 3})
-    policy_kwargs = {"net_arch": [16], "weight_init": "default"}
+    kwargs = dict(kwargs)
+    policy_kwargs = {"net_arch": [16], "weight_init": "default", **kwargs.pop("policy_kwargs", {})}
     return algo("MultiInputPolicy", env, batch_size=4, seed=seed, device="cpu", policy_kwargs=policy_kwargs, **kwargs, **extra)
 
 

@@ -127,3 +127,38 @@ def test_critic_init_std_sets_the_critic_initialisation_only():
     actor_weights = th.cat([p.flatten() for name, p in policy.actor.named_parameters() if "weight" in name])
     assert float(critic_weights.abs().max()) <= 2e-3 < float(actor_weights.abs().max()) <= 2e-2
     assert 5e-4 < float(critic_weights.std()) < 1e-3 < 5e-3 < float(actor_weights.std())
+
+
+def test_probability_floor_is_the_log_of_the_floored_softmax():
+    obs, goals, actions = random_episodes()
+    exact, floored = make_policy(), make_policy(probability_floor=1e-2)
+    floored.load_state_dict(exact.state_dict())
+    with th.no_grad():
+        probs = th.softmax(exact.actor.forward_goals(exact.preprocess(obs), goals), dim=-1)
+        taken = probs.gather(-1, actions.reshape(3, 1, 4, 1).expand(3, goals.shape[1], 4, 1)).squeeze(-1)
+        assert th.allclose(exact.goal_log_probs(obs, goals, actions), th.log(taken), atol=1e-6)
+        assert th.allclose(floored.goal_log_probs(obs, goals, actions), th.log(taken + 1e-2), atol=1e-6)
+        # the padded-row packing applies the same floor
+        mask = th.ones_like(actions, dtype=th.bool)
+        mask[0, 2:] = False
+        floored.MIN_PADDED_ROWS_TO_PACK = 1
+        packed = floored.goal_log_probs(obs, goals, actions, mask)
+        assert th.allclose(packed[0, :, :2], th.log(taken[0, :, :2] + 1e-2), atol=1e-6)
+
+
+def test_probability_floor_stops_the_gradient_of_ruled_out_actions():
+    policy = make_policy(probability_floor=1e-12)
+    logits = th.tensor([[30.0, 0.0, 0.0], [1.0, 0.0, 0.0]], requires_grad=True)
+    policy.action_log_probs(logits)[:, 1].sum().backward()
+    # pi(a=1) is ~1e-13 in the first row: the floored log-probability is flat there; the second row is unchanged
+    assert float(logits.grad[0].abs().max()) < 0.2
+    exact = th.log_softmax(logits.detach(), dim=-1).exp()[1]
+    assert th.allclose(logits.grad[1], th.tensor([0.0, 1.0, 0.0]) - exact, atol=1e-6)
+
+
+def test_probability_floor_is_checked_and_saved(tmp_path):
+    with pytest.raises(ValueError, match="probability_floor"):
+        make_policy(probability_floor=-1e-3)
+    env = make_goal_vec_env(BITS, env_kwargs={"n_bits": 5})
+    HPG("MultiInputPolicy", env, seed=0, policy_kwargs={"probability_floor": 1e-12}).save(tmp_path / "model")
+    assert HPG.load(tmp_path / "model").policy.probability_floor == 1e-12

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -223,6 +224,10 @@ class GoalConditionedPolicy(BasePolicy):
     :param critic_learning_rate: learning rate of the critic's optimiser.
     :param time_scale: the critic sees the 1-based time step times ``time_scale`` (1: raw, as the original
         code; ``1 / horizon``: normalised).
+    :param probability_floor: the updates use ``log(pi(a|s,g) + probability_floor)`` (0: the exact ``log pi``
+        of the thesis's equations). The original HPG code adds 1e-12: an action a goal's policy already rules out
+        then gets no gradient, where the exact ``log pi`` keeps pushing it down whenever its return term is
+        negative. With a baseline or a critic that matters (see :doc:`/guide/results`); acting is unaffected.
     :param use_sde: unused (SB3 compatibility).
     """
 
@@ -249,6 +254,7 @@ class GoalConditionedPolicy(BasePolicy):
         critic_net_arch: list[int] | None = None,
         critic_learning_rate: float = 1e-3,
         time_scale: float = 1.0,
+        probability_floor: float = 0.0,
         use_sde: bool = False,
     ) -> None:
         super().__init__(
@@ -262,6 +268,8 @@ class GoalConditionedPolicy(BasePolicy):
         )
         if critic not in (None, "value", "q"):
             raise ValueError(f"Unknown critic {critic!r}: use None, 'value' or 'q'.")
+        if not 0.0 <= probability_floor < 1.0:
+            raise ValueError(f"probability_floor must be in [0, 1), got {probability_floor}.")
         self.net_arch = [256, 256] if net_arch is None else list(net_arch)
         self.critic_net_arch = self.net_arch if critic_net_arch is None else list(critic_net_arch)
         self.activation_fn = activation_fn
@@ -271,6 +279,7 @@ class GoalConditionedPolicy(BasePolicy):
         self.critic_kind = critic
         self.critic_learning_rate = critic_learning_rate
         self.time_scale = time_scale
+        self.probability_floor = probability_floor
         # preprocess_obs only casts float Boxes to float: skip it for them (it runs once per env step).
         self._float_boxes_only = all(
             isinstance(space, spaces.Box) and space.dtype == np.float32 for space in observation_space.spaces.values()
@@ -309,6 +318,7 @@ class GoalConditionedPolicy(BasePolicy):
             critic_net_arch=self.critic_net_arch,
             critic_learning_rate=self.critic_learning_rate,
             time_scale=self.time_scale,
+            probability_floor=self.probability_floor,
         )
         return data
 
@@ -366,6 +376,18 @@ class GoalConditionedPolicy(BasePolicy):
 
         return sample
 
+    def action_log_probs(self, logits: th.Tensor) -> th.Tensor:
+        """
+        Log-probabilities of every action as the updates use them: ``log(softmax(logits) + probability_floor)``.
+
+        :param logits: ``[..., n_actions]``.
+        :return: ``[..., n_actions]``.
+        """
+        log_probs = th.log_softmax(logits, dim=-1)
+        if self.probability_floor > 0.0:
+            log_probs = th.logaddexp(log_probs, log_probs.new_tensor(math.log(self.probability_floor)))
+        return log_probs
+
     def goal_log_probs(
         self, obs: dict[str, th.Tensor], goals: th.Tensor, actions: th.Tensor, action_mask: th.Tensor | None = None
     ) -> th.Tensor:
@@ -381,8 +403,7 @@ class GoalConditionedPolicy(BasePolicy):
         """
         n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
         if n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
-            logits = self.actor.forward_goals(self.preprocess(obs), goals)
-            log_probs = th.log_softmax(logits, dim=-1)
+            log_probs = self.action_log_probs(self.actor.forward_goals(self.preprocess(obs), goals))
             index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
             return log_probs.gather(-1, index).squeeze(-1)
         # Each real (episode, step) becomes a one-step "episode" with its episode's goals: [R, 1, ...] states.

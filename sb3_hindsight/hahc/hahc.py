@@ -86,10 +86,10 @@ class HAHC(_ActorCritic):
             return super()._policy_log_probs(data, goals)
         # One forward over every state, the last included: Expected SARSA needs pi(. | s_{t+1}, g).
         policy = self.policy
-        all_log_probs = th.log_softmax(policy.actor.forward_goals(policy.preprocess(data.observations), goals), dim=-1)
-        actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*all_log_probs.shape[:2], -1, 1)
-        log_probs = all_log_probs[:, :, :-1].gather(-1, actions).squeeze(-1)
-        return log_probs, all_log_probs.detach().exp()
+        logits = policy.actor.forward_goals(policy.preprocess(data.observations), goals)
+        actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*logits.shape[:2], -1, 1)
+        log_probs = policy.action_log_probs(logits[:, :, :-1]).gather(-1, actions).squeeze(-1)
+        return log_probs, th.softmax(logits.detach(), dim=-1)
 
     def _state_values(self, critic_out: th.Tensor, probs: th.Tensor | None) -> th.Tensor:
         if self.critic != "expected_sarsa":
