@@ -3,8 +3,9 @@
 # the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
 #   searches:    search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-#                search_bs16_baselines
-#   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 large_envs_reduced
+#                search_bs16_baselines search_floor
+#   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
+#                large_envs_reduced
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
@@ -75,7 +76,7 @@ grid_world() {
 
 empty_room() {
   local env=sb3_hindsight/EmptyRoom-v0 f=$OUT/emptyroom
-  grid_world $env $f ${RUNS_GRID:-5}
+  grid_world $env $f ${RUNS_GRID:-10}
   # Outside R1 (the searches' best): not run as definitive cells yet (CPU time); RUNS_GRID_EXTRA=5 runs them.
   local runs=${RUNS_GRID_EXTRA:-0}
   [ "$runs" -gt 0 ] || return 0
@@ -172,6 +173,48 @@ search_hpgb_policy_rate() {
   done
 }
 
+# The original HPG code's probability floor, log(pi + 1e-12) (policy_kwargs probability_floor; see RESULTS.md): the
+# estimators with a value network, searched again with it (their rates without it do not carry over). -floor labels.
+FLOOR_POLICY="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)\""
+search_floor() {
+  local runs=${RUNS_SEARCH:-3}
+  for target in ${FLOOR_SEARCH_ENVS:-sb3_hindsight/BitFlipping8-v0:bitflip8 sb3_hindsight/EmptyRoom-v0:emptyroom}; do
+    local env=${target%%:*} f=benchmarks/results/search/${target##*:}-floor
+    sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+      --grid learning_rate=1e-3,5e-4 baseline_learning_rate=1e-3,1e-4,1e-5
+    for critic in mc td; do
+      local label=HAC_MC-floor; [ $critic = mc ] || label=HAC_B-floor
+      sweep --algo hac --env $env --runs "$runs" -f $f --label $label --hyperparams critic=$critic "$FLOOR_POLICY" \
+        --grid learning_rate=1e-3,5e-4 critic_learning_rate=1e-3,1e-4,1e-5
+    done
+  done
+}
+
+# Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
+# rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
+definitive_floor() {
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_OTHER:-2} target env folder lr n
+  for target in BitFlipping8-v0:bitflip8:5e-4:$runs EmptyRoom-v0:emptyroom:1e-3:$runs BitFlipping16-v0:bitflip16:5e-4:$other \
+    FourRooms-v0:fourrooms:1e-3:$other; do
+    IFS=: read -r env folder lr n <<< "$target"
+    env=sb3_hindsight/$env
+    sweep --algo hpg --env $env --runs $n -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+      learning_rate=$lr baseline_learning_rate=1e-5
+    sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
+      learning_rate=$lr critic_learning_rate=1e-5
+    sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
+      learning_rate=$lr critic_learning_rate=1e-5
+  done
+  sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 --runs ${RUNS_B5000_B:-5} -f $OUT/bitflip8-b5000 --n-batches 5000 \
+    --eval-freq 50 --label HPG+B-floor-b5000 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 \
+    baseline_learning_rate=1e-5
+  # HAHC on bit flipping 16 at its batch-size-2 rates, with the floor
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
+    --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-6
+}
+
 # FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2, 21
 # evaluations (every 50 batches) of 64 / 60 episodes instead of 101 of 512 / 240, one run per cell instead of
 # 10. The full-budget commands (GPU machine) are in benchmarks/large_envs.py's docstring.
@@ -225,8 +268,9 @@ bitflip8_b5000() {
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16 search_bs16_baselines
-  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 large_envs_reduced)
+[ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
+  search_bs16_baselines search_floor bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16
+  definitive_floor large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

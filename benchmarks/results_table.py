@@ -8,6 +8,7 @@ the reports first (``benchmarks/reproduce.sh`` ends with them). Usage: ``python 
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 RESULTS = Path(__file__).parent / "results"
@@ -119,7 +120,8 @@ def load_cells() -> dict[tuple[str, str, int], dict]:
     return cells
 
 
-BUDGET_SUFFIX = "-b5000"
+# Our variants of a thesis cell, compared with that cell: the original code's budget, its probability floor.
+VARIANT_SUFFIXES = ("-b5000", "-floor")
 LABELS = ["HPG", "GCPG", "HPG+B", "GCPG+B", "HAC_MC", "HAC_B", "HAHC_MC", "HAHC_B"]
 HEADER = [
     "| environment | algorithm | ours (mean ± std) | runs | thesis (mean ± std) | difference | settings | report |",
@@ -154,8 +156,7 @@ def table(cells: dict[tuple[str, str, int], dict], batch_size: int = 2) -> str:
             ours = cells.get((env_id, label, batch_size))
             if ours is None and label not in thesis_cells:
                 continue
-            # "<label>-b5000": the same algorithm at the original code's budget, beside the thesis's cell
-            lines.append(_row(env_id, label, ours, thesis_cells.get(label.removesuffix(BUDGET_SUFFIX)), THESIS_SEEDS))
+            lines.append(_row(env_id, label, ours, thesis_cells.get(base_label(label)), THESIS_SEEDS))
         lines.append(f"| {env_id} | optimum | {OPTIMUM[env_id]:.2f} | | | | | |")
         if batch_size == 2:
             lines.append(f"| {env_id} | DQN+HER (issue 7's figure) | {DQN_HER_KNOWN[env_id]:.2f} | 2-3 | | | | |")
@@ -177,6 +178,13 @@ def large_table(cells: dict[tuple[str, str, int], dict]) -> str:
     return "\n".join(lines)
 
 
+def base_label(label: str) -> str:
+    """The thesis cell a label is compared with: ``HPG+B-floor`` -> ``HPG+B``."""
+    for suffix in VARIANT_SUFFIXES:
+        label = label.removesuffix(suffix)
+    return label
+
+
 def _hyper(entry: dict) -> str:
     hyper = entry["config"]["hyperparams"]
     keys = ("learning_rate", "baseline_learning_rate", "critic", "critic_learning_rate", "importance_weights", "policy_kwargs")
@@ -185,8 +193,11 @@ def _hyper(entry: dict) -> str:
         if key not in hyper or (key == "baseline_learning_rate" and not hyper.get("baseline")):
             continue
         value = hyper[key]
-        if key == "policy_kwargs":  # the init is what varies between our rows
+        if key == "policy_kwargs":  # the init and the probability floor are what vary between our rows
             key, value = "weight_init", "default" if "'default'" in str(value) else "truncated_normal (thesis)"
+            floor = re.search(r"probability_floor=([^,)]+)", str(hyper["policy_kwargs"]))
+            if floor:
+                parts.append(f"probability_floor={floor.group(1)}")
         parts.append(f"{key}={value}")
     return ", ".join(parts)
 

@@ -1,5 +1,9 @@
 # HAC hyperparameters (thesis sections 3.3 and 4.2, Table 4.1), rl-baselines3-zoo format: env id -> settings.
 # critic: "mc" (Monte-Carlo, HAC_MC) or "td" (bootstrapped TD(0), HAC_B): --hyperparams critic=td.
+# With a baseline or critic, add the original HPG code's probability floor, log(pi + 1e-12) in the update:
+#   --hyperparams policy_kwargs="dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+#   probability_floor=1e-12)" (reproduces the thesis's HPG+B and HAC; benchmarks/results/RESULTS.md). Not the
+#   default here, so that the committed runs of these entries stay reproducible from their commands.
 #
 # Keys:
 #   "<env id>"        batch size 2, definitive runs (the default entry)

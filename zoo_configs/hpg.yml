@@ -1,5 +1,9 @@
 # HPG hyperparameters (thesis section 4.2, Table 4.1), rl-baselines3-zoo format: env id -> settings.
 # HPG+B is HPG with a value baseline: --hyperparams baseline=True (tune baseline_learning_rate too).
+# With a baseline or critic, add the original HPG code's probability floor, log(pi + 1e-12) in the update:
+#   --hyperparams policy_kwargs="dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+#   probability_floor=1e-12)" (reproduces the thesis's HPG+B and HAC; benchmarks/results/RESULTS.md). Not the
+#   default here, so that the committed runs of these entries stay reproducible from their commands.
 # The ablation of thesis 4.3.6 (no importance weights): --hyperparams importance_weights=False --label HPG-noIS.
 #
 # Keys:
