@@ -48,7 +48,7 @@ actor_critics() {
 # HPG+B / GCPG+B / HAC rates: bit flipping 8's search for bit flipping 16, empty room's for both grid worlds (within
 # the thesis's grid R1; HAHC's critic within R3). Settings outside R1 that our wider grid found better are extra rows.
 bitflip16() {
-  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-2}
+  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-3}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
@@ -87,7 +87,7 @@ empty_room() {
 }
 
 four_rooms() {
-  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-2}
+  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-5}
 }
 
 # Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines.
@@ -193,9 +193,9 @@ search_floor() {
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_OTHER:-2} target env folder lr n
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-2} target env folder lr n
   for target in BitFlipping8-v0:bitflip8:5e-4:$runs EmptyRoom-v0:emptyroom:1e-3:$runs BitFlipping16-v0:bitflip16:5e-4:$other \
-    FourRooms-v0:fourrooms:1e-3:$other; do
+    FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-5}; do
     IFS=: read -r env folder lr n <<< "$target"
     env=sb3_hindsight/$env
     sweep --algo hpg --env $env --runs $n -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \

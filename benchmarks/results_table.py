@@ -241,12 +241,19 @@ def readme_table(cells: dict[tuple[str, str, int], dict]) -> str:
     for env_id, name in ENV_NAMES.items():
         row = [name]
         for label in LABELS:
-            ours, thesis = cells.get((env_id, label, 2)), THESIS[env_id][label][0]
-            row.append(f"{ours['mean']:.2f} ({len(ours['runs'])}) / {thesis:.2f}" if ours else f"— / {thesis:.2f}")
+            # the -floor row where there is one: the original code's probability floor (see the footnote)
+            floored = cells.get((env_id, f"{label}-floor", 2))
+            ours, thesis, mark = floored or cells.get((env_id, label, 2)), THESIS[env_id][label][0], "†" if floored else ""
+            row.append(f"{ours['mean']:.2f}{mark} ({len(ours['runs'])}) / {thesis:.2f}" if ours else f"— / {thesis:.2f}")
         dqn = cells.get((env_id, "DQN+HER", 2))
         row.append(f"{dqn['mean']:.2f} ({len(dqn['runs'])})" if dqn else f"{DQN_HER_KNOWN[env_id]:.2f} (issue 7)")
         row.append(f"{OPTIMUM[env_id]:.2f}")
         lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    lines.append(
+        "† with the original HPG code's probability floor, `policy_kwargs=dict(probability_floor=1e-12)` (rows `*-floor` in"
+        " RESULTS.md, beside the rows without it)."
+    )
     return "\n".join(lines)
 
 
