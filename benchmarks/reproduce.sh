@@ -193,7 +193,7 @@ search_floor() {
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-2} target env folder lr n
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-3} target env folder lr n
   for target in BitFlipping8-v0:bitflip8:5e-4:$runs EmptyRoom-v0:emptyroom:1e-3:$runs BitFlipping16-v0:bitflip16:5e-4:$other \
     FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-5}; do
     IFS=: read -r env folder lr n <<< "$target"
