@@ -42,9 +42,9 @@ Commands (2 CPU cores, one run at a time; bit flipping 8 runs take a few minutes
         -f benchmarks/results/dqn_her
     python benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 --n-batches 2200 --eval-freq 22 \
         -f benchmarks/results/dqn_her
+    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 --n-batches 15000 --eval-freq 150 \
+        -f benchmarks/results/dqn_her    # seed 0 only (CPU time): 8.81, 24 minutes
     # not run here (too long on 2 shared CPU cores):
-    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 --n-batches 15000 --eval-freq 150 \
-        -f benchmarks/results/dqn_her
     python benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 \
         -f benchmarks/results/dqn_her
     sb3-hindsight report benchmarks/results/dqn_her

@@ -3,7 +3,7 @@
 # the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
 #   searches:    search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-#                search_bs16_baselines search_floor
+#                search_bs16_baselines search_floor search_bitflip16_floor
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
@@ -23,7 +23,7 @@ bitflip8() {
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams importance_weights=False learning_rate=1e-3 --label HPG-noIS
   # PyTorch's default initialisation instead of the thesis's truncated normal (std 0.01): see RESULTS.md.
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3 "$TORCH_INIT" --label HPG-torchinit
@@ -45,33 +45,37 @@ actor_critics() {
     --label HAC_B-critic1e-6
 }
 
-# HPG+B / GCPG+B / HAC rates: bit flipping 8's search for bit flipping 16, empty room's for both grid worlds (within
+# HPG+B / GCPG / GCPG+B / HAC rates: bit flipping 8's search for bit flipping 16, empty room's for both grid worlds (within
 # the thesis's grid R1; HAHC's critic within R3). Settings outside R1 that our wider grid found better are extra rows.
 bitflip16() {
-  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-3}
+  # no_floor: runs of the rows with a value network and no floor (definitive_floor's -floor rows supersede them)
+  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-5} no_floor=${RUNS_16_NO_FLOOR:-3}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
+  sweep --algo hahc --env $env --runs "$no_floor" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo hpg --env $env --runs "$no_floor" -f $f --hyperparams baseline=True learning_rate=1e-3 \
+    baseline_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$no_floor" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
     critic_learning_rate=1e-6
 }
 
-# Both grid worlds, every algorithm of the thesis tables (batch size 2).
+# Both grid worlds, every algorithm of the thesis tables (batch size 2). $4: runs of HPG+B and HAC without the
+# probability floor, the rows that definitive_floor's -floor rows supersede (default: $3).
 grid_world() {
-  local env=$1 f=$2 runs=$3
+  local env=$1 f=$2 runs=$3 no_floor=${4:-$3}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-4
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 \
     critic_learning_rate=1e-7
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-3
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-4 baseline_learning_rate=1e-5
+  sweep --algo hpg --env $env --runs "$no_floor" -f $f --hyperparams baseline=True learning_rate=1e-3 \
+    baseline_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
 }
 
 empty_room() {
@@ -87,7 +91,7 @@ empty_room() {
 }
 
 four_rooms() {
-  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-5}
+  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} ${RUNS_FOUR_NO_FLOOR:-5}
 }
 
 # Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines.
@@ -107,7 +111,7 @@ bs16() {
       learning_rate=1e-3 baseline_learning_rate=$gcpg_b
   done
   # The other two envs: HPG and GCPG only, at bit flipping 8's rates (no search there), fewer runs.
-  runs=${RUNS_BS16_OTHER:-1}
+  runs=${RUNS_BS16_OTHER:-3}
   for target in sb3_hindsight/BitFlipping16-v0:bitflip16 sb3_hindsight/FourRooms-v0:fourrooms; do
     local env=${target%%:*} f=$OUT/${target##*:}
     sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
@@ -124,7 +128,7 @@ search_bitflip8() {
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline=True learning_rate=1e-3 \
     --grid baseline_learning_rate=1e-3,1e-4,1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline=True \
-    --grid learning_rate=5e-3,1e-3 baseline_learning_rate=1e-3,1e-4
+    --grid learning_rate=5e-3,1e-3,5e-4,1e-4 baseline_learning_rate=1e-3,1e-4,1e-5
 }
 
 # Batch size 16, at the definitive budget (for bit flipping 8 Table 4.1's search budget is the same; elsewhere
@@ -154,10 +158,15 @@ search_actor_critics() {
 # Empty room: the rates of the variants with a value network of their own (bit flipping 8's do not transfer).
 search_empty_room() {
   local env=sb3_hindsight/EmptyRoom-v0 f=benchmarks/results/search/emptyroom runs=${RUNS_SEARCH:-3}
+  sweep --algo hpg --env $env --runs "$runs" -f $f --grid learning_rate=5e-3,1e-3,5e-4,1e-4
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --grid learning_rate=1e-3,5e-4,1e-4,5e-5
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 \
     --grid baseline_learning_rate=1e-3,1e-4,1e-5,1e-6
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True \
-    --grid learning_rate=1e-3,5e-4 baseline_learning_rate=1e-3,1e-4,1e-5
+    --grid learning_rate=1e-3,5e-4,1e-4,5e-5 baseline_learning_rate=1e-3,1e-4,1e-5
+  # A baseline that never moves from its near-zero initial output: GCPG up to that output (see RESULTS.md).
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --label GCPG+B-frozen --hyperparams baseline=True learning_rate=5e-4 \
+    baseline_learning_rate=0
   for critic in mc td; do
     sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
       --grid learning_rate=1e-3,5e-4 critic_learning_rate=1e-4,1e-5,1e-6
@@ -190,29 +199,44 @@ search_floor() {
   done
 }
 
+# Bit flipping 16, the estimators with a value network (with the floor): critic rates around the ones bit flipping 8
+# selected, 2 seeds per setting (CPU time).
+search_bitflip16_floor() {
+  local env=sb3_hindsight/BitFlipping16-v0 f=benchmarks/results/search/bitflip16-floor runs=${RUNS_SEARCH_16:-2}
+  sweep --algo hac --env $env --runs "$runs" -f $f --label HAC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
+    learning_rate=5e-4 --grid critic_learning_rate=1e-4,1e-5,1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
+    learning_rate=5e-4 --grid critic_learning_rate=1e-4,1e-5,1e-6
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
+    learning_rate=5e-4 --grid critic_learning_rate=1e-5,1e-6,1e-7
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_B-floor --hyperparams critic=expected_sarsa \
+    "$FLOOR_POLICY" learning_rate=1e-3 --grid critic_learning_rate=1e-5,1e-6,1e-7
+}
+
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-3} target env folder lr n
-  for target in BitFlipping8-v0:bitflip8:5e-4:$runs EmptyRoom-v0:emptyroom:1e-3:$runs BitFlipping16-v0:bitflip16:5e-4:$other \
-    FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-5}; do
-    IFS=: read -r env folder lr n <<< "$target"
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-3} target env folder lr n mc_rate td_rate
+  # env:results folder:policy rate:runs:HAC_MC critic rate:HAC_B critic rate
+  for target in BitFlipping8-v0:bitflip8:5e-4:$runs:1e-5:1e-5 EmptyRoom-v0:emptyroom:1e-3:$runs:1e-5:1e-5 \
+    BitFlipping16-v0:bitflip16:5e-4:$other:1e-5:1e-4 FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5; do
+    IFS=: read -r env folder lr n mc_rate td_rate <<< "$target"
     env=sb3_hindsight/$env
     sweep --algo hpg --env $env --runs $n -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
       learning_rate=$lr baseline_learning_rate=1e-5
     sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
-      learning_rate=$lr critic_learning_rate=1e-5
+      learning_rate=$lr critic_learning_rate=$mc_rate
     sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
-      learning_rate=$lr critic_learning_rate=1e-5
+      learning_rate=$lr critic_learning_rate=$td_rate
   done
   sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 --runs ${RUNS_B5000_B:-5} -f $OUT/bitflip8-b5000 --n-batches 5000 \
     --eval-freq 50 --label HPG+B-floor-b5000 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 \
     baseline_learning_rate=1e-5
-  # HAHC on bit flipping 16 at its batch-size-2 rates, with the floor
+  # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's critic rates
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
-    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-7
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-6
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
-    --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-6
+    --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-7
 }
 
 # FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2, 21
@@ -252,7 +276,7 @@ bitflip8_b5000() {
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --label HPG+B-b5000 \
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \
-    --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-3
+    --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
   runs=${RUNS_B5000_AC:-0}  # HAC/HAHC at this budget: not run yet (CPU time); RUNS_B5000_AC=3 runs them
   [ "$runs" -gt 0 ] || return 0
   sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-b5000 \
@@ -269,8 +293,8 @@ slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-  search_bs16_baselines search_floor bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16
-  definitive_floor large_envs_reduced)
+  search_bs16_baselines search_floor search_bitflip16_floor bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room
+  four_rooms bs16 definitive_floor large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

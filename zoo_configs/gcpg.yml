@@ -11,8 +11,9 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
-# Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for the
-#   other Table 4.1 envs (searched by the thesis per env; ours is not yet) -- see benchmarks/results/RESULTS.md.
+# Learning rates: our searches (benchmarks/results/search/, subsets of R1, 3 seeds): bit flipping 8's for both bit
+#   flipping envs, empty room's (1e-4; GCPG+B: baseline_learning_rate=1e-5) for both grid worlds, and 1e-3 at batch
+#   size 16 -- see benchmarks/results/RESULTS.md.
 #   (search: --grid learning_rate=R1 baseline_learning_rate=R1, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
@@ -56,24 +57,28 @@ sb3_hindsight/BitFlipping16-v0-bs16:
 sb3_hindsight/EmptyRoom-v0: &empty
   <<: *common
   batch_size: 2
+  learning_rate: !!float 1e-4
   n_batches: 2200
   eval_freq: 22
 
 sb3_hindsight/EmptyRoom-v0-bs16:
   <<: *empty
   batch_size: 16
+  learning_rate: !!float 1e-3
   n_batches: 200
   eval_freq: 2
 
 sb3_hindsight/FourRooms-v0: &fourrooms
   <<: *common
   batch_size: 2
+  learning_rate: !!float 1e-4
   n_batches: 10000
   eval_freq: 100
 
 sb3_hindsight/FourRooms-v0-bs16:
   <<: *fourrooms
   batch_size: 16
+  learning_rate: !!float 1e-3
   n_batches: 1700
   eval_freq: 17
 

@@ -1,0 +1,32 @@
+config:
+  algo: gcpg
+  env_id: sb3_hindsight/BitFlipping8-v0
+  seed: 0
+  n_batches: 2000
+  eval_freq: 20
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')
+    learning_rate: 0.0005
+    baseline: true
+    baseline_learning_rate: 0.001
+    batch_size: 2
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: null
+  config_key: sb3_hindsight/BitFlipping8-v0
+seed: 0
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 909e8147d8a4ac0ec4402e9c5b720f2ab71caf60
+  dirty: true
+label: GCPG+B
+setting_hash: 7777f4878c77
+run_hash: 06d349b25ab8
