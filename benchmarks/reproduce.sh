@@ -216,7 +216,7 @@ search_bitflip16_floor() {
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-3} target env folder lr n mc_rate td_rate
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-5} target env folder lr n mc_rate td_rate
   # env:results folder:policy rate:runs:HAC_MC critic rate:HAC_B critic rate
   for target in BitFlipping8-v0:bitflip8:5e-4:$runs:1e-5:1e-5 EmptyRoom-v0:emptyroom:1e-3:$runs:1e-5:1e-5 \
     BitFlipping16-v0:bitflip16:5e-4:$other:1e-5:1e-4 FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5; do
