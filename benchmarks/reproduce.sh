@@ -3,7 +3,7 @@
 # the runs it already finished, so the script can be stopped and re-run.
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
 #   searches:    search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-#                search_bs16_baselines search_floor search_bitflip16_floor
+#                search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
@@ -49,7 +49,7 @@ actor_critics() {
 # the thesis's grid R1; HAHC's critic within R3). Settings outside R1 that our wider grid found better are extra rows.
 bitflip16() {
   # no_floor: runs of the rows with a value network and no floor (definitive_floor's -floor rows supersede them)
-  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-5} no_floor=${RUNS_16_NO_FLOOR:-3}
+  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-10} no_floor=${RUNS_16_NO_FLOOR:-3}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
@@ -63,10 +63,10 @@ bitflip16() {
 }
 
 # Both grid worlds, every algorithm of the thesis tables (batch size 2). $4: runs of HPG+B and HAC without the
-# probability floor, the rows that definitive_floor's -floor rows supersede (default: $3).
+# probability floor, the rows that definitive_floor's -floor rows supersede (default: $3). $5: HPG's policy rate.
 grid_world() {
-  local env=$1 f=$2 runs=$3 no_floor=${4:-$3}
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+  local env=$1 f=$2 runs=$3 no_floor=${4:-$3} hpg_rate=${5:-1e-3}
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=$hpg_rate
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-4
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 \
@@ -91,31 +91,33 @@ empty_room() {
 }
 
 four_rooms() {
-  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} ${RUNS_FOUR_NO_FLOOR:-5}
+  # HPG at search_four_rooms's rate
+  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} ${RUNS_FOUR_NO_FLOOR:-5} 1e-4
 }
 
-# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines.
+# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines. Bit flipping 16 and four rooms
+# were not searched at this batch size (CPU time): they take bit flipping 8's rates, and their HPG+B cell is run with
+# the original code's probability floor only (label HPG+B-floor; see definitive_floor).
 bs16() {
-  local runs=${RUNS_BS16:-10} targets="sb3_hindsight/BitFlipping8-v0:bitflip8:1e-5:1e-5 sb3_hindsight/EmptyRoom-v0:emptyroom:1e-5:1e-4"
-  # env:results folder:HPG+B baseline rate:GCPG+B baseline rate (policy rate 1e-3 everywhere)
+  local searched=${RUNS_BS16:-10} searched_b=${RUNS_BS16_B:-3} other=${RUNS_BS16_OTHER:-3} other_b=${RUNS_BS16_OTHER_B:-3}
+  # env:results folder:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:of GCPG+B:of HPG+B-floor
+  # (policy rate 1e-3 everywhere)
+  local targets="BitFlipping8-v0:bitflip8:1e-5:1e-5:$searched:$searched_b:$searched_b:0
+    EmptyRoom-v0:emptyroom:1e-5:1e-4:$searched:$searched_b:$searched_b:0
+    BitFlipping16-v0:bitflip16:1e-5:1e-5:$other:0:$other_b:$other_b
+    FourRooms-v0:fourrooms:1e-5:1e-5:$other:0:$other_b:$other_b"
+  local target env folder hpg_b gcpg_b runs runs_hpg_b runs_gcpg_b runs_floor
   for target in $targets; do
-    IFS=: read -r env folder _ _ <<< "$target"
+    IFS=: read -r env folder hpg_b gcpg_b runs runs_hpg_b runs_gcpg_b runs_floor <<< "$target"
+    env=sb3_hindsight/$env
     sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $OUT/$folder --hyperparams learning_rate=1e-3
     sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $OUT/$folder --hyperparams learning_rate=1e-3
-  done
-  for target in $targets; do
-    IFS=: read -r env folder hpg_b gcpg_b <<< "$target"
-    sweep --algo hpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $OUT/$folder --hyperparams baseline=True \
-      learning_rate=1e-3 baseline_learning_rate=$hpg_b
-    sweep --algo gcpg --env $env --batch-size 16 --runs "${RUNS_BS16_B:-3}" -f $OUT/$folder --hyperparams baseline=True \
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs_gcpg_b" -f $OUT/$folder --hyperparams baseline=True \
       learning_rate=1e-3 baseline_learning_rate=$gcpg_b
-  done
-  # The other two envs: HPG and GCPG only, at bit flipping 8's rates (no search there), fewer runs.
-  runs=${RUNS_BS16_OTHER:-3}
-  for target in sb3_hindsight/BitFlipping16-v0:bitflip16 sb3_hindsight/FourRooms-v0:fourrooms; do
-    local env=${target%%:*} f=$OUT/${target##*:}
-    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
-    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams learning_rate=1e-3
+    [ "$runs_hpg_b" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_hpg_b" -f $OUT/$folder \
+      --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=$hpg_b
+    [ "$runs_floor" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_floor" -f $OUT/$folder \
+      --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=$hpg_b
   done
 }
 
@@ -173,6 +175,15 @@ search_empty_room() {
   done
 }
 
+# Four rooms, HPG's policy rate (the other estimators take empty room's rates), and HPG+B-floor's.
+search_four_rooms() {
+  local env=sb3_hindsight/FourRooms-v0 f=benchmarks/results/search/fourrooms runs=${RUNS_SEARCH:-3}
+  sweep --algo hpg --env $env --runs "$runs" -f $f --grid learning_rate=1e-3,5e-4,1e-4,5e-5
+  # and HPG+B-floor's, at the baseline rate of empty room's search
+  sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+    baseline_learning_rate=1e-5 --grid learning_rate=1e-3,1e-4
+}
+
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
 search_hpgb_policy_rate() {
   local runs=${RUNS_SEARCH:-3}
@@ -211,12 +222,15 @@ search_bitflip16_floor() {
     learning_rate=5e-4 --grid critic_learning_rate=1e-5,1e-6,1e-7
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_B-floor --hyperparams critic=expected_sarsa \
     "$FLOOR_POLICY" learning_rate=1e-3 --grid critic_learning_rate=1e-5,1e-6,1e-7
+  # HAHC_MC's policy rate: at 5e-4 its runs reach 4-5 within 1500 batches and then fall back (bit flipping 8's rate)
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
+    learning_rate=1e-4 --grid critic_learning_rate=1e-5,1e-6
 }
 
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-5} target env folder lr n mc_rate td_rate
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr n mc_rate td_rate
   # env:results folder:policy rate:runs:HAC_MC critic rate:HAC_B critic rate
   for target in BitFlipping8-v0:bitflip8:5e-4:$runs:1e-5:1e-5 EmptyRoom-v0:emptyroom:1e-3:$runs:1e-5:1e-5 \
     BitFlipping16-v0:bitflip16:5e-4:$other:1e-5:1e-4 FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5; do
@@ -232,10 +246,12 @@ definitive_floor() {
   sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 --runs ${RUNS_B5000_B:-5} -f $OUT/bitflip8-b5000 --n-batches 5000 \
     --eval-freq 50 --label HPG+B-floor-b5000 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 \
     baseline_learning_rate=1e-5
-  # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's critic rates
+  # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
-    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-6
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
+  # HAHC_B-floor: 5 runs (every critic rate of the search scored 0.57-0.90; CPU time)
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_HAHC_B:-5} -f $OUT/bitflip16 \
+    --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-7
 }
 
@@ -293,8 +309,8 @@ slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-  search_bs16_baselines search_floor search_bitflip16_floor bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room
-  four_rooms bs16 definitive_floor large_envs_reduced)
+  search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms bitflip8 actor_critics bitflip8_b5000 bitflip16
+  empty_room four_rooms bs16 definitive_floor large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

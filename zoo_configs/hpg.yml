@@ -16,8 +16,9 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting).
-# Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for the
-#   other Table 4.1 envs (searched by the thesis per env; ours is not yet) -- see benchmarks/results/RESULTS.md.
+# Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for
+#   bit flipping 16 and empty room (where empty room's own search confirmed it); four rooms has its own search
+#   (1e-4; 1e-3 stays for HPG+B with the floor and for batch size 16) -- see benchmarks/results/RESULTS.md.
 #   (search: --grid learning_rate=R1 baseline_learning_rate=R1, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
@@ -76,10 +77,12 @@ sb3_hindsight/FourRooms-v0: &fourrooms
   batch_size: 2
   n_batches: 10000
   eval_freq: 100
+  learning_rate: !!float 1e-4
 
 sb3_hindsight/FourRooms-v0-bs16:
   <<: *fourrooms
   batch_size: 16
+  learning_rate: !!float 1e-3
   n_batches: 1700
   eval_freq: 17
 
