@@ -99,12 +99,12 @@ four_rooms() {
 # were not searched at this batch size (CPU time): they take bit flipping 8's rates, and their HPG+B cell is run with
 # the original code's probability floor only (label HPG+B-floor; see definitive_floor).
 bs16() {
-  local searched=${RUNS_BS16:-10} searched_b=${RUNS_BS16_B:-3} other=${RUNS_BS16_OTHER:-3} other_b=${RUNS_BS16_OTHER_B:-3}
+  local searched=${RUNS_BS16:-10} searched_b=${RUNS_BS16_B:-10} other=${RUNS_BS16_OTHER:-3} other_b=${RUNS_BS16_OTHER_B:-3}
   # env:results folder:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:of GCPG+B:of HPG+B-floor
   # (policy rate 1e-3 everywhere)
   local targets="BitFlipping8-v0:bitflip8:1e-5:1e-5:$searched:$searched_b:$searched_b:0
     EmptyRoom-v0:emptyroom:1e-5:1e-4:$searched:$searched_b:$searched_b:0
-    BitFlipping16-v0:bitflip16:1e-5:1e-5:$other:0:$other_b:$other_b
+    BitFlipping16-v0:bitflip16:1e-5:1e-5:${RUNS_BS16_16:-8}:0:$other_b:$other_b
     FourRooms-v0:fourrooms:1e-5:1e-5:$other:0:$other_b:$other_b"
   local target env folder hpg_b gcpg_b runs runs_hpg_b runs_gcpg_b runs_floor
   for target in $targets; do
@@ -249,9 +249,7 @@ definitive_floor() {
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
-  # HAHC_B-floor: 5 runs (every critic rate of the search scored 0.57-0.90; CPU time)
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_HAHC_B:-5} -f $OUT/bitflip16 \
-    --label HAHC_B-floor \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-7
 }
 
