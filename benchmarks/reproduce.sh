@@ -4,6 +4,7 @@
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
 #   searches:    search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
 #                search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms
+#                search_bs16_four_rooms
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
@@ -95,25 +96,26 @@ four_rooms() {
   grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} ${RUNS_FOUR_NO_FLOOR:-5} 1e-4
 }
 
-# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines. Bit flipping 16 and four rooms
-# were not searched at this batch size (CPU time): they take bit flipping 8's rates, and their HPG+B cell is run with
-# the original code's probability floor only (label HPG+B-floor; see definitive_floor).
+# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines (bit flipping 8, empty room) and
+# search_bs16_four_rooms (GCPG / GCPG+B on four rooms). Bit flipping 16, and HPG on four rooms, were not searched at this
+# batch size (CPU time): they take bit flipping 8's rates, and on these two envs the HPG+B cell is run with the original
+# code's probability floor only (label HPG+B-floor; see definitive_floor).
 bs16() {
-  local searched=${RUNS_BS16:-10} searched_b=${RUNS_BS16_B:-10} other=${RUNS_BS16_OTHER:-3} other_b=${RUNS_BS16_OTHER_B:-3}
-  # env:results folder:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:of GCPG+B:of HPG+B-floor
-  # (policy rate 1e-3 everywhere)
-  local targets="BitFlipping8-v0:bitflip8:1e-5:1e-5:$searched:$searched_b:$searched_b:0
-    EmptyRoom-v0:emptyroom:1e-5:1e-4:$searched:$searched_b:$searched_b:0
-    BitFlipping16-v0:bitflip16:1e-5:1e-5:${RUNS_BS16_16:-8}:0:$other_b:$other_b
-    FourRooms-v0:fourrooms:1e-5:1e-5:$other:0:$other_b:$other_b"
-  local target env folder hpg_b gcpg_b runs runs_hpg_b runs_gcpg_b runs_floor
+  local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10} floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-3}
+  # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
+  # of GCPG+B:of HPG+B-floor (HPG's policy rate is 1e-3 everywhere)
+  local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:0
+    EmptyRoom-v0:emptyroom:1e-3:1e-5:1e-4:$runs:$runs_b:$runs_b:0
+    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:0:$runs_b:$floor_16
+    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:0:$runs_b:$floor_four"
+  local target env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor
   for target in $targets; do
-    IFS=: read -r env folder hpg_b gcpg_b runs runs_hpg_b runs_gcpg_b runs_floor <<< "$target"
+    IFS=: read -r env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor <<< "$target"
     env=sb3_hindsight/$env
-    sweep --algo hpg --env $env --batch-size 16 --runs "$runs" -f $OUT/$folder --hyperparams learning_rate=1e-3
-    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $OUT/$folder --hyperparams learning_rate=1e-3
+    sweep --algo hpg --env $env --batch-size 16 --runs "$n" -f $OUT/$folder --hyperparams learning_rate=1e-3
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$n" -f $OUT/$folder --hyperparams learning_rate=$gcpg_lr
     sweep --algo gcpg --env $env --batch-size 16 --runs "$runs_gcpg_b" -f $OUT/$folder --hyperparams baseline=True \
-      learning_rate=1e-3 baseline_learning_rate=$gcpg_b
+      learning_rate=$gcpg_lr baseline_learning_rate=$gcpg_b
     [ "$runs_hpg_b" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_hpg_b" -f $OUT/$folder \
       --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=$hpg_b
     [ "$runs_floor" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_floor" -f $OUT/$folder \
@@ -184,6 +186,16 @@ search_four_rooms() {
     baseline_learning_rate=1e-5 --grid learning_rate=1e-3,1e-4
 }
 
+# Four rooms at batch size 16 (3 seeds): GCPG's policy rate (at bit flipping 8's 1e-3 it scored 3.95 against the
+# thesis's 6.12)
+search_bs16_four_rooms() {
+  local env=sb3_hindsight/FourRooms-v0 f=benchmarks/results/search/fourrooms-bs16 runs=${RUNS_SEARCH:-3}
+  sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --grid learning_rate=5e-3,1e-3,5e-4,1e-4
+  # GCPG+B's baseline rate at the selected 5e-4 (selects 1e-4)
+  sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 \
+    --grid baseline_learning_rate=1e-3,1e-4,1e-5
+}
+
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
 search_hpgb_policy_rate() {
   local runs=${RUNS_SEARCH:-3}
@@ -225,21 +237,37 @@ search_bitflip16_floor() {
   # HAHC_MC's policy rate: at 5e-4 its runs reach 4-5 within 1500 batches and then fall back (bit flipping 8's rate)
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
     learning_rate=1e-4 --grid critic_learning_rate=1e-5,1e-6
+  # ... and around the selection (policy / critic rate): a slower critic at 1e-4, a slower policy
+  local rates critic label lr critic_lr
+  for rates in 1e-4:1e-7 5e-5:1e-6 5e-5:1e-7; do
+    sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
+      learning_rate=${rates%%:*} critic_learning_rate=${rates##*:}
+  done
+  # A critic that never moves from its near-zero initial output (the actor's advantage is then w * r_{t+1}(g))
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor-frozen --hyperparams critic=mc "$FLOOR_POLICY" \
+    learning_rate=1e-4 critic_learning_rate=0
+  # HAC's policy rate at the selected critic rates (the same rise and fall as HAHC_MC's at 5e-4), and HAC_B's critic
+  # rate beyond the edge of the grid above
+  for rates in mc:HAC_MC:1e-4:1e-5 td:HAC_B:1e-4:1e-4 td:HAC_B:5e-4:1e-3; do
+    IFS=: read -r critic label lr critic_lr <<< "$rates"
+    sweep --algo hac --env $env --runs "$runs" -f $f --label $label-floor --hyperparams critic=$critic "$FLOOR_POLICY" \
+      learning_rate=$lr critic_learning_rate=$critic_lr
+  done
 }
 
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr n mc_rate td_rate
-  # env:results folder:policy rate:runs:HAC_MC critic rate:HAC_B critic rate
-  for target in BitFlipping8-v0:bitflip8:5e-4:$runs:1e-5:1e-5 EmptyRoom-v0:emptyroom:1e-3:$runs:1e-5:1e-5 \
-    BitFlipping16-v0:bitflip16:5e-4:$other:1e-5:1e-4 FourRooms-v0:fourrooms:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5; do
-    IFS=: read -r env folder lr n mc_rate td_rate <<< "$target"
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr mc_lr n mc_rate td_rate
+  # env:results folder:policy rate:HAC_MC's policy rate:runs:HAC_MC critic rate:HAC_B critic rate
+  for target in BitFlipping8-v0:bitflip8:5e-4:5e-4:$runs:1e-5:1e-5 EmptyRoom-v0:emptyroom:1e-3:1e-3:$runs:1e-5:1e-5 \
+    BitFlipping16-v0:bitflip16:5e-4:1e-4:$other:1e-5:1e-4 FourRooms-v0:fourrooms:1e-3:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5; do
+    IFS=: read -r env folder lr mc_lr n mc_rate td_rate <<< "$target"
     env=sb3_hindsight/$env
     sweep --algo hpg --env $env --runs $n -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
       learning_rate=$lr baseline_learning_rate=1e-5
     sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
-      learning_rate=$lr critic_learning_rate=$mc_rate
+      learning_rate=$mc_lr critic_learning_rate=$mc_rate
     sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$td_rate
   done
@@ -248,7 +276,7 @@ definitive_floor() {
     baseline_learning_rate=1e-5
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
-    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-7
 }
@@ -307,8 +335,8 @@ slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-  search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms bitflip8 actor_critics bitflip8_b5000 bitflip16
-  empty_room four_rooms bs16 definitive_floor large_envs_reduced)
+  search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms search_bs16_four_rooms bitflip8 actor_critics
+  bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

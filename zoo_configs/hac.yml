@@ -53,6 +53,9 @@ sb3_hindsight/BitFlipping16-v0: &bitflip16
   batch_size: 2
   n_batches: 15000
   eval_freq: 150
+  # Our search on 16 bits (with the probability floor): critic="mc" at a slower actor, 1e-4 / 1e-5; critic="td" keeps
+  # 5e-4 with a faster critic, 1e-4 (benchmarks/results/RESULTS.md)
+  learning_rate: !!float 1e-4
 
 sb3_hindsight/BitFlipping16-v0-bs16:
   <<: *bitflip16

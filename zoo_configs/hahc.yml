@@ -52,7 +52,7 @@ sb3_hindsight/BitFlipping16-v0: &bitflip16
   eval_freq: 150
   # Our search on 16 bits (critic="mc", with the probability floor): a slower actor than on 8 bits
   learning_rate: !!float 1e-4
-  critic_learning_rate: !!float 1e-6
+  critic_learning_rate: !!float 1e-7
 
 sb3_hindsight/BitFlipping16-v0-bs16:
   <<: *bitflip16

@@ -1,0 +1,32 @@
+config:
+  algo: gcpg
+  env_id: sb3_hindsight/BitFlipping16-v0
+  seed: 4
+  n_batches: 1000
+  eval_freq: 10
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')
+    learning_rate: 0.001
+    baseline: true
+    baseline_learning_rate: 1.0e-05
+    batch_size: 16
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: null
+  config_key: sb3_hindsight/BitFlipping16-v0-bs16
+seed: 4
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: a33e349ca493b75885879de7616716950f94bb79
+  dirty: true
+label: GCPG+B
+setting_hash: ec243e8d084b
+run_hash: c05f861869e8
