@@ -101,7 +101,8 @@ four_rooms() {
 # batch size (CPU time): they take bit flipping 8's rates, and on these two envs the HPG+B cell is run with the original
 # code's probability floor only (label HPG+B-floor; see definitive_floor).
 bs16() {
-  local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10} floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-3}
+  local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
+  local floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-3}
   # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
   # of GCPG+B:of HPG+B-floor (HPG's policy rate is 1e-3 everywhere)
   local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:0
