@@ -102,7 +102,7 @@ four_rooms() {
 # code's probability floor only (label HPG+B-floor; see definitive_floor).
 bs16() {
   local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
-  local floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-3}
+  local floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
   # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
   # of GCPG+B:of HPG+B-floor (HPG's policy rate is 1e-3 everywhere)
   local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:0
@@ -195,6 +195,10 @@ search_bs16_four_rooms() {
   # GCPG+B's baseline rate at the selected 5e-4 (selects 1e-4)
   sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 \
     --grid baseline_learning_rate=1e-3,1e-4,1e-5
+  # HPG+B-floor's policy rate at bit flipping 8's baseline 1e-5, 2 seeds (15-20 min per run); 1e-3's seeds 0-1 are
+  # definitive/'s (same run hash)
+  sweep --algo hpg --env $env --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_FOUR:-2} -f $f --label HPG+B-floor \
+    --hyperparams baseline=True "$FLOOR_POLICY" baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
 }
 
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
