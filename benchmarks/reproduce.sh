@@ -7,6 +7,7 @@
 #                search_bs16_four_rooms
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
+#   in progress: partial_bs16_four_rooms_floor (not in the default list, not in the tables)
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
@@ -199,6 +200,15 @@ search_bs16_four_rooms() {
   # definitive/'s (same run hash)
   sweep --algo hpg --env $env --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_FOUR:-2} -f $f --label HPG+B-floor \
     --hyperparams baseline=True "$FLOOR_POLICY" baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
+}
+
+# Four rooms HPG+B-floor at batch size 16 at the 1e-4 that search_bs16_four_rooms selects, in partial/ until all 10
+# runs are done (seeds 0-1 are the search's, same run hash); they then move to definitive/fourrooms, where bs16's
+# 1e-3 row now stands.
+partial_bs16_four_rooms_floor() {
+  sweep --algo hpg --env sb3_hindsight/FourRooms-v0 --batch-size 16 --runs ${RUNS_BS16_FLOOR_FOUR:-10} \
+    -f benchmarks/results/partial/fourrooms-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+    learning_rate=1e-4 baseline_learning_rate=1e-5
 }
 
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
