@@ -44,9 +44,8 @@ Commands (2 CPU cores, one run at a time; bit flipping 8 runs take a few minutes
         -f benchmarks/results/dqn_her
     python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 --n-batches 15000 --eval-freq 150 \
         -f benchmarks/results/dqn_her    # seed 0 only (CPU time): 8.81, 24 minutes
-    # not run here (too long on 2 shared CPU cores):
     python benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 \
-        -f benchmarks/results/dqn_her
+        -f benchmarks/results/dqn_her    # about 35 minutes per seed (run as two processes, --seeds 0 and --seeds 1)
     sb3-hindsight report benchmarks/results/dqn_her
 """
 

@@ -4,10 +4,9 @@
 # Usage: bash benchmarks/reproduce.sh [PART ...]   (default: all, in this order)
 #   searches:    search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
 #                search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms
-#                search_bs16_four_rooms
+#                search_bs16_four_rooms search_bs16_floor
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
-#   in progress: partial_bs16_four_rooms_floor (not in the default list, not in the tables)
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
@@ -97,22 +96,23 @@ four_rooms() {
   grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} ${RUNS_FOUR_NO_FLOOR:-5} 1e-4
 }
 
-# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines (bit flipping 8, empty room) and
-# search_bs16_four_rooms (GCPG / GCPG+B on four rooms). Bit flipping 16, and HPG on four rooms, were not searched at this
-# batch size (CPU time): they take bit flipping 8's rates, and on these two envs the HPG+B cell is run with the original
-# code's probability floor only (label HPG+B-floor; see definitive_floor).
+# Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines (bit flipping 8, empty room),
+# search_bs16_four_rooms (GCPG, GCPG+B and HPG+B-floor on four rooms) and search_bs16_floor (HPG+B-floor on the bit
+# flipping envs). The other cells of bit flipping 16, and HPG on four rooms, were not searched at this batch size (CPU
+# time): they take bit flipping 8's rates. On these two envs the HPG+B cell is run with the original code's
+# probability floor only (label HPG+B-floor; see definitive_floor).
 bs16() {
   local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
-  local floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
+  local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
   # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
-  # of GCPG+B:of HPG+B-floor (HPG's policy rate is 1e-3 everywhere)
-  local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:0
-    EmptyRoom-v0:emptyroom:1e-3:1e-5:1e-4:$runs:$runs_b:$runs_b:0
-    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:0:$runs_b:$floor_16
-    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:0:$runs_b:$floor_four"
-  local target env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor
+  # of GCPG+B:of HPG+B-floor:HPG+B-floor policy rate (HPG's and HPG+B's policy rate is 1e-3 everywhere)
+  local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_8:5e-4
+    EmptyRoom-v0:emptyroom:1e-3:1e-5:1e-4:$runs:$runs_b:$runs_b:0:-
+    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:0:$runs_b:$floor_16:1e-3
+    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:0:$runs_b:$floor_four:1e-4"
+  local target env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr
   for target in $targets; do
-    IFS=: read -r env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor <<< "$target"
+    IFS=: read -r env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr <<< "$target"
     env=sb3_hindsight/$env
     sweep --algo hpg --env $env --batch-size 16 --runs "$n" -f $OUT/$folder --hyperparams learning_rate=1e-3
     sweep --algo gcpg --env $env --batch-size 16 --runs "$n" -f $OUT/$folder --hyperparams learning_rate=$gcpg_lr
@@ -121,7 +121,8 @@ bs16() {
     [ "$runs_hpg_b" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_hpg_b" -f $OUT/$folder \
       --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=$hpg_b
     [ "$runs_floor" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_floor" -f $OUT/$folder \
-      --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=$hpg_b
+      --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=$floor_lr \
+      baseline_learning_rate=$hpg_b
   done
 }
 
@@ -202,13 +203,19 @@ search_bs16_four_rooms() {
     --hyperparams baseline=True "$FLOOR_POLICY" baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
 }
 
-# Four rooms HPG+B-floor at batch size 16 at the 1e-4 that search_bs16_four_rooms selects, in partial/ until all 10
-# runs are done (seeds 0-1 are the search's, same run hash); they then move to definitive/fourrooms, where bs16's
-# 1e-3 row now stands.
-partial_bs16_four_rooms_floor() {
-  sweep --algo hpg --env sb3_hindsight/FourRooms-v0 --batch-size 16 --runs ${RUNS_BS16_FLOOR_FOUR:-10} \
-    -f benchmarks/results/partial/fourrooms-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
-    learning_rate=1e-4 baseline_learning_rate=1e-5
+# The bit flipping envs at batch size 16: HPG+B-floor's policy rate at bit flipping 8's baseline 1e-5, 2 seeds (bit
+# flipping 16: 8-15 min per run; its 1e-3 seeds 0-1 are definitive/'s, same run hash)
+search_bs16_floor() {
+  local env
+  for env in sb3_hindsight/BitFlipping8-v0 sb3_hindsight/BitFlipping16-v0; do
+    sweep --algo hpg --env $env --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
+      -f benchmarks/results/search/$(slug $env)-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+      baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
+  done
+  # bit flipping 16 keeps 1e-3 (5e-4 and 1e-4 score lower): its baseline rate around 1e-5 at that rate
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
+    -f benchmarks/results/search/bitflipping16-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+    learning_rate=1e-3 --grid baseline_learning_rate=1e-4,1e-6
 }
 
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
@@ -268,6 +275,12 @@ search_bitflip16_floor() {
     sweep --algo hac --env $env --runs "$runs" -f $f --label $label-floor --hyperparams critic=$critic "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$critic_lr
   done
+  # HPG+B-floor's and HAHC_B-floor's policy rates at bit flipping 8's 5e-4 / 1e-3 (seeds 0-1 there are definitive/'s
+  # and the critic search's, same run hash): HPG+B-floor keeps 5e-4, HAHC_B-floor selects 1e-4
+  sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+    baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_B-floor --hyperparams critic=expected_sarsa \
+    "$FLOOR_POLICY" critic_learning_rate=1e-7 --grid learning_rate=1e-3,5e-4,1e-4
 }
 
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
@@ -293,7 +306,7 @@ definitive_floor() {
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
-    --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-7
+    --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
 }
 
 # FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2, 21
@@ -350,8 +363,8 @@ slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
-  search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms search_bs16_four_rooms bitflip8 actor_critics
-  bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced)
+  search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms search_bs16_four_rooms search_bs16_floor
+  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

@@ -96,7 +96,7 @@ OPTIMUM = {
     "sb3_hindsight/EmptyRoom-v0": 21.917,
     "sb3_hindsight/FourRooms-v0": 18.841,
 }
-# SB3 DQN + HER under the same protocol on a 2-core CPU (issue 7), for the envs we could not re-run here.
+# SB3 DQN + HER under the same protocol on a 2-core CPU: issue 7's figures, shown beside our own runs.
 DQN_HER_KNOWN = {
     "sb3_hindsight/BitFlipping8-v0": 4.88,
     "sb3_hindsight/BitFlipping16-v0": 8.89,

@@ -50,7 +50,7 @@ sb3_hindsight/BitFlipping16-v0: &bitflip16
   batch_size: 2
   n_batches: 15000
   eval_freq: 150
-  # Our search on 16 bits (critic="mc", with the probability floor): a slower actor than on 8 bits
+  # Our search on 16 bits (critic="mc" and "expected_sarsa", with the probability floor): a slower actor than on 8 bits
   learning_rate: !!float 1e-4
   critic_learning_rate: !!float 1e-7
 
