@@ -212,10 +212,14 @@ search_bs16_floor() {
       -f benchmarks/results/search/$(slug $env)-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
       baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
   done
-  # bit flipping 16 keeps 1e-3 (5e-4 and 1e-4 score lower): its baseline rate around 1e-5 at that rate
-  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
-    -f benchmarks/results/search/bitflipping16-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
-    learning_rate=1e-3 --grid baseline_learning_rate=1e-4,1e-6
+  # the baseline rate around 1e-5 at the selected policy rate (bit flipping 8: 5e-4, 16: 1e-3)
+  local target
+  for target in BitFlipping8-v0:5e-4 BitFlipping16-v0:1e-3; do
+    env=sb3_hindsight/${target%%:*}
+    sweep --algo hpg --env $env --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
+      -f benchmarks/results/search/$(slug $env)-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+      learning_rate=${target##*:} --grid baseline_learning_rate=1e-4,1e-6
+  done
 }
 
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
