@@ -81,21 +81,12 @@ Reduced CPU budget
 
 On one CPU core a definitive run takes about 2-7 hours (``projected_run_hours`` in the JSON), so the whole
 protocol (5 x 5 search runs and 10 definitive runs per algorithm, env and batch size) is of the order of 1000
-core-hours.
-A reduced protocol that keeps 101 evaluation points, with 2 runs per setting, 1/20 of the batches at batch size 2
-(1/21 at 16) and 48 evaluation episodes: a small-scale comparison of HPG and GCPG at the configs' learning rate,
-not the thesis's numbers. From the measured seconds per batch (JSON), one run takes about 10-15 minutes at batch
-size 2 and 15-30 minutes at 16 on one core, the whole loop (16 runs) about 3-4 hours with 2 workers::
+core-hours. The committed reduced runs (``benchmarks/results/reduced/``; 1000 of 40000 batches at batch size 2,
+600 of 12500 at batch size 16, 21 evaluations of 64 / 60 episodes, 2 runs per cell, the configs' learning rate)
+are a small-scale comparison of HPG and GCPG, not the thesis's numbers; they take about 4-7 minutes per run at
+batch size 2 and 12-20 at 16 on one core::
 
-    for env in sb3_hindsight/MsPacmanGoal-v0 sb3_hindsight/FetchPushDiscrete-v0; do
-      for algo in hpg gcpg; do
-        sb3-hindsight sweep --algo $algo --env $env --runs 2 --n-batches 2000 --eval-freq 20 --eval-episodes 48 \\
-            --workers 2 -f logs/cpu/large_envs
-        sb3-hindsight sweep --algo $algo --env $env --batch-size 16 --runs 2 --n-batches 600 --eval-freq 6 \\
-            --eval-episodes 48 --workers 2 -f logs/cpu/large_envs
-      done
-    done
-    sb3-hindsight report logs/cpu/large_envs
+    WORKERS=2 bash benchmarks/reproduce.sh large_envs_reduced
 """
 
 from __future__ import annotations

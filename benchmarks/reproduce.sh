@@ -187,6 +187,15 @@ search_four_rooms() {
   # and HPG+B-floor's, at the baseline rate of empty room's search
   sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
     baseline_learning_rate=1e-5 --grid learning_rate=1e-3,1e-4
+  # and its baseline rate around 1e-5 at the selected 1e-3 (two of the 10 definitive runs never take off)
+  sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+    learning_rate=1e-3 --grid baseline_learning_rate=1e-4,1e-6
+  # Seeds 3-13 with the baseline frozen at its near-zero initial output (seeds 3 and 5 never take off in definitive/),
+  # and HPG at 1e-3 on the same seeds: is it the baseline?
+  f=benchmarks/results/search/fourrooms-takeoff
+  sweep --algo hpg --env $env --seed 3 --runs 11 -f $f --label HPG+B-floor-frozen --hyperparams baseline=True \
+    "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=0
+  sweep --algo hpg --env $env --seed 3 --runs 11 -f $f --hyperparams learning_rate=1e-3
 }
 
 # Four rooms at batch size 16 (3 seeds): GCPG's policy rate (at bit flipping 8's 1e-3 it scored 3.95 against the
@@ -203,8 +212,9 @@ search_bs16_four_rooms() {
     --hyperparams baseline=True "$FLOOR_POLICY" baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
 }
 
-# The bit flipping envs at batch size 16: HPG+B-floor's policy rate at bit flipping 8's baseline 1e-5, 2 seeds (bit
-# flipping 16: 8-15 min per run; its 1e-3 seeds 0-1 are definitive/'s, same run hash)
+# Batch size 16: HPG+B-floor's policy rate on the bit flipping envs at bit flipping 8's baseline 1e-5, then the
+# baseline rate on them and four rooms, 2 seeds (bit flipping 16: 8-15 min per run, four rooms 13-16; bit flipping
+# 16's 1e-3 seeds 0-1 are definitive/'s, same run hash)
 search_bs16_floor() {
   local env
   for env in sb3_hindsight/BitFlipping8-v0 sb3_hindsight/BitFlipping16-v0; do
@@ -220,6 +230,10 @@ search_bs16_floor() {
       -f benchmarks/results/search/$(slug $env)-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
       learning_rate=${target##*:} --grid baseline_learning_rate=1e-4,1e-6
   done
+  # four rooms at search_bs16_four_rooms's policy rate 1e-4: the slower baseline only (15 min per run)
+  sweep --algo hpg --env sb3_hindsight/FourRooms-v0 --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
+    -f benchmarks/results/search/fourrooms-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
+    learning_rate=1e-4 baseline_learning_rate=1e-6
 }
 
 # HPG+B's policy rate: search_bitflip8 and search_empty_room fixed it at HPG's 1e-3 and searched the baseline's alone.
@@ -274,7 +288,7 @@ search_bitflip16_floor() {
     learning_rate=1e-4 critic_learning_rate=0
   # HAC's policy rate at the selected critic rates (the same rise and fall as HAHC_MC's at 5e-4), and HAC_B's critic
   # rate beyond the edge of the grid above
-  for rates in mc:HAC_MC:1e-4:1e-5 td:HAC_B:1e-4:1e-4 td:HAC_B:5e-4:1e-3; do
+  for rates in mc:HAC_MC:1e-4:1e-5 td:HAC_B:1e-4:1e-4 td:HAC_B:5e-4:1e-3 td:HAC_B:1e-3:1e-4; do
     IFS=: read -r critic label lr critic_lr <<< "$rates"
     sweep --algo hac --env $env --runs "$runs" -f $f --label $label-floor --hyperparams critic=$critic "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$critic_lr
@@ -313,16 +327,20 @@ definitive_floor() {
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
 }
 
-# FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2, 21
-# evaluations (every 50 batches) of 64 / 60 episodes instead of 101 of 512 / 240, one run per cell instead of
-# 10. The full-budget commands (GPU machine) are in benchmarks/large_envs.py's docstring.
+# FetchPush and Ms. Pac-man at a REDUCED budget (CPU): 1000 of the thesis's 40000 batches at batch size 2 and 600
+# of 12500 at batch size 16, 21 evaluations (every 50 / 30 batches) of 64 / 60 episodes instead of 101 of 512 /
+# 240, two runs per cell instead of 10. The full-budget commands (GPU machine) are in benchmarks/large_envs.py's
+# docstring.
 large_envs_reduced() {
-  local runs=${RUNS_LARGE:-1} budget="--n-batches 1000 --eval-freq 50"
-  for algo in hpg gcpg; do
-    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --runs "$runs" -f benchmarks/results/reduced/fetchpush \
-      $budget --eval-episodes 64
-    sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --runs "$runs" -f benchmarks/results/reduced/mspacman \
-      $budget --eval-episodes 60
+  local runs=${RUNS_LARGE:-2} budget budgets="2:1000:50 16:600:30" batch_size n_batches eval_freq
+  for budget in $budgets; do
+    IFS=: read -r batch_size n_batches eval_freq <<< "$budget"
+    for algo in hpg gcpg; do
+      sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size $batch_size --runs "$runs" \
+        -f benchmarks/results/reduced/fetchpush --n-batches $n_batches --eval-freq $eval_freq --eval-episodes 64
+      sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size $batch_size --runs "$runs" \
+        -f benchmarks/results/reduced/mspacman --n-batches $n_batches --eval-freq $eval_freq --eval-episodes 60
+    done
   done
 }
 

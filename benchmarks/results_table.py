@@ -194,7 +194,9 @@ def _hyper(entry: dict) -> str:
             continue
         value = hyper[key]
         if key == "policy_kwargs":  # the init and the probability floor are what vary between our rows
-            key, value = "weight_init", "default" if "'default'" in str(value) else "truncated_normal (thesis)"
+            init = re.search(r"weight_init='([^']+)'", str(value))
+            key, value = "weight_init", init.group(1) if init else "the policy's default"
+            value += " (thesis)" if value in ("truncated_normal", "glorot") else ""
             floor = re.search(r"probability_floor=([^,)]+)", str(hyper["policy_kwargs"]))
             if floor:
                 parts.append(f"probability_floor={floor.group(1)}")

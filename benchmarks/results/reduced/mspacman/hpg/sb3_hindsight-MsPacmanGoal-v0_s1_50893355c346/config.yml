@@ -1,0 +1,32 @@
+config:
+  algo: hpg
+  env_id: sb3_hindsight/MsPacmanGoal-v0
+  seed: 1
+  n_batches: 600
+  eval_freq: 30
+  n_eval_episodes: 60
+  policy: CnnPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[], weight_init='glorot')
+    batch_size: 16
+    learning_rate: 5.0e-05
+    baseline: false
+    max_active_goals: 3
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: null
+  config_key: sb3_hindsight/MsPacmanGoal-v0-bs16
+seed: 1
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 560a15da3d7d20c9caea91b93262117a28570c63
+  dirty: true
+label: HPG
+setting_hash: efaa78e78809
+run_hash: 50893355c346
