@@ -22,6 +22,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import torch as th
+import yaml
 
 from sb3_hindsight import ALGOS  # importing the package registers the envs
 
@@ -62,12 +63,11 @@ def main() -> None:
     rows = []
     for folder in args.folders:
         for model_path in sorted(folder.glob("**/model.zip")):
-            config = (model_path.parent / "config.yml").read_text()
-            summary = json.loads((model_path.parent / "summary.json").read_text())
-            if f"env_id: {args.env}\n" not in config:
+            config = yaml.safe_load((model_path.parent / "config.yml").read_text())["config"]
+            if config["env_id"] != args.env:
                 continue
-            algo = config.split("algo: ", 1)[1].split("\n", 1)[0]
-            model = ALGOS[algo].load(model_path, device="cpu")
+            summary = json.loads((model_path.parent / "summary.json").read_text())
+            model = ALGOS[config["algo"]].load(model_path, device="cpu")
             with th.no_grad():
                 probs = th.softmax(model.policy.logits(states), dim=-1)
             entropy = -(probs * th.log(probs.clamp_min(1e-30))).sum(-1).mean()
