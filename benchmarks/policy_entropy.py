@@ -1,11 +1,11 @@
 """How deterministic each trained policy of a results folder is (an analysis of finished runs, not a test).
 
 Loads the ``model.zip`` of every run under the given folders (the sweep writes it; the committed result folders
-leave it out, so re-run the sweep into the folder first), evaluates the policy on a fixed set of probe states
-(random-walk episodes of the env, each with its own desired goal) and prints, per run, its average performance,
-the mean entropy of the action distribution, the mean probability of the most likely action and the share of
-probe states on which each action is the greedy one. A policy that has collapsed onto one action everywhere
-shows an entropy of 0 and one share of 1. Writes the table to ``--out`` too.
+leave it out, and a sweep skips finished runs, so run the sweep commands into a new folder first), evaluates the
+policy on a fixed set of probe states (random-walk episodes of the env, each with its own desired goal) and prints,
+per run, its average performance, the mean entropy of the action distribution, the mean probability of the most
+likely action and the share of probe states on which each action is the greedy one. A policy that has collapsed
+onto one action everywhere shows an entropy of 0 and one share of 1. Writes the table to ``--out`` too.
 
 Usage::
 
@@ -16,15 +16,14 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import torch as th
-import yaml
 
 from sb3_hindsight import ALGOS  # importing the package registers the envs
+from sb3_hindsight.experiments.report import load_runs
 
 
 def probe_states(env_id: str, n_episodes: int, seed: int) -> dict[str, th.Tensor]:
@@ -61,18 +60,16 @@ def main() -> None:
         "|---|---|---|---|---|---|",
     ]
     rows = []
-    for folder in args.folders:
-        for model_path in sorted(folder.glob("**/model.zip")):
-            config = yaml.safe_load((model_path.parent / "config.yml").read_text())["config"]
-            if config["env_id"] != args.env:
-                continue
-            summary = json.loads((model_path.parent / "summary.json").read_text())
-            model = ALGOS[config["algo"]].load(model_path, device="cpu")
-            with th.no_grad():
-                probs = th.softmax(model.policy.logits(states), dim=-1)
-            entropy = -(probs * th.log(probs.clamp_min(1e-30))).sum(-1).mean()
-            shares = np.bincount(probs.argmax(-1).numpy(), minlength=probs.shape[-1]) / probs.shape[0]
-            rows.append((summary["label"], summary["seed"], summary["average_performance"], entropy, probs, shares))
+    for run in (run for folder in args.folders for run in load_runs(folder) if run.env_id == args.env):
+        model_path = run.path / "model.zip"
+        if not model_path.exists():
+            continue
+        model = ALGOS[run.config["algo"]].load(model_path, device="cpu")
+        with th.no_grad():
+            probs = th.softmax(model.policy.logits(states), dim=-1)
+        entropy = -(probs * th.log(probs.clamp_min(1e-30))).sum(-1).mean()
+        shares = np.bincount(probs.argmax(-1).numpy(), minlength=probs.shape[-1]) / probs.shape[0]
+        rows.append((run.label, run.seed, run.average_performance, entropy, probs, shares))
     for label, seed, performance, entropy, probs, shares in sorted(rows, key=lambda r: (r[0], r[1])):
         lines.append(
             f"| {label} | {seed} | {performance:.2f} | {float(entropy):.3f} | {float(probs.max(-1).values.mean()):.3f} | "

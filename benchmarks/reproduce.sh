@@ -196,7 +196,8 @@ search_four_rooms() {
   sweep --algo hpg --env $env --seed 3 --runs 11 -f $f --label HPG+B-floor-frozen --hyperparams baseline=True \
     "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=0
   sweep --algo hpg --env $env --seed 3 --runs 11 -f $f --hyperparams learning_rate=1e-3
-  # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip)
+  # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
+  # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
 }
 
 # Four rooms at batch size 16 (3 seeds): GCPG's policy rate (at bit flipping 8's 1e-3 it scored 3.95 against the
