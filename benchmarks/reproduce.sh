@@ -288,6 +288,19 @@ search_bitflip16_floor() {
   # A critic that never moves from its near-zero initial output (the actor's advantage is then w * r_{t+1}(g))
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor-frozen --hyperparams critic=mc "$FLOOR_POLICY" \
     learning_rate=1e-4 critic_learning_rate=0
+  # Ordinary importance sampling for the critic's targets (weighted_critic_targets=False, unbiased for each state),
+  # and with the state's own action corrected too
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor-ordinary --hyperparams critic=mc \
+    weighted_critic_targets=False "$FLOOR_POLICY" learning_rate=1e-4 --grid critic_learning_rate=1e-5,5e-6,1e-6,5e-7
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor-ordinary-first --hyperparams critic=mc \
+    weighted_critic_targets=False correct_first_action=True "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
+  # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
+  python benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
+  # then (trains its own four runs, ~15 min): python benchmarks/critic_signal.py --env $env --seed 0 \
+  #   --out $f/critic_signal.md --setting "frozen: learning_rate=1e-4 critic_learning_rate=0" \
+  #   --setting "weighted 1e-6: learning_rate=1e-4 critic_learning_rate=1e-6" \
+  #   --setting "ordinary 1e-6: learning_rate=1e-4 critic_learning_rate=1e-6 weighted_critic_targets=False" \
+  #   --setting "weighted 1e-5: learning_rate=1e-4 critic_learning_rate=1e-5"
   # HAC's policy rate at the selected critic rates (the same rise and fall as HAHC_MC's at 5e-4), and HAC_B's critic
   # rate beyond the edge of the grid above
   for rates in mc:HAC_MC:1e-4:1e-5 td:HAC_B:1e-4:1e-4 td:HAC_B:5e-4:1e-3 td:HAC_B:1e-3:1e-4; do
@@ -325,6 +338,8 @@ definitive_floor() {
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor-ordinary \
+    --hyperparams critic=mc weighted_critic_targets=False "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
 }

@@ -120,8 +120,9 @@ def load_cells() -> dict[tuple[str, str, int], dict]:
     return cells
 
 
-# Our variants of a thesis cell, compared with that cell: the original code's budget, its probability floor.
-VARIANT_SUFFIXES = ("-b5000", "-floor")
+# Our variants of a thesis cell, compared with that cell (suffixes removed in this order): ordinary importance
+# sampling for HAHC's Monte-Carlo critic targets, the original code's budget, its probability floor.
+VARIANT_SUFFIXES = ("-ordinary", "-b5000", "-floor")
 LABELS = ["HPG", "GCPG", "HPG+B", "GCPG+B", "HAC_MC", "HAC_B", "HAHC_MC", "HAHC_B"]
 HEADER = [
     "| environment | algorithm | ours (mean ± std) | runs | thesis (mean ± std) | difference | settings | report |",
@@ -187,7 +188,15 @@ def base_label(label: str) -> str:
 
 def _hyper(entry: dict) -> str:
     hyper = entry["config"]["hyperparams"]
-    keys = ("learning_rate", "baseline_learning_rate", "critic", "critic_learning_rate", "importance_weights", "policy_kwargs")
+    keys = (
+        "learning_rate",
+        "baseline_learning_rate",
+        "critic",
+        "critic_learning_rate",
+        "weighted_critic_targets",
+        "importance_weights",
+        "policy_kwargs",
+    )
     parts = []
     for key in keys:
         if key not in hyper or (key == "baseline_learning_rate" and not hyper.get("baseline")):

@@ -138,11 +138,11 @@ def td_value_targets(lengths, rewards, alive, values):
     return targets
 
 
-def hindsight_value_targets(log_probs, original_log_probs, lengths, rewards, correct_first_action=False):
+def hindsight_value_targets(log_probs, original_log_probs, lengths, rewards, correct_first_action=False, weighted=True):
     """
     Eq. 3.10, weighted per-decision importance sampling, 0-based: for state s_u the reward r[j] (after a_j),
     j >= u, is weighted by prod_{m=u+1}^{j} (thesis) or prod_{m=u}^{j} (correct_first_action) of the ratios,
-    divided by the mean of the same product over the episodes that have an action a_j.
+    divided (if weighted) by the mean of the same product over the episodes that have an action a_j.
     """
     n_episodes, n_goals = len(lengths), len(log_probs[0])
     targets = np.zeros((n_episodes, n_goals, max(lengths)))
@@ -160,7 +160,8 @@ def hindsight_value_targets(log_probs, original_log_probs, lengths, rewards, cor
                 total = 0.0
                 for j in range(u, lengths[i]):
                     others = [product(k, g, first, j) for k in range(n_episodes) if j < lengths[k]]
-                    total += rewards[i][g][j] * product(i, g, first, j) / (sum(others) / len(others))
+                    normaliser = sum(others) / len(others) if weighted else 1.0
+                    total += rewards[i][g][j] * product(i, g, first, j) / normaliser
                 targets[i, g, u] = total
     return targets
 

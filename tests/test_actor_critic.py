@@ -1,7 +1,10 @@
 """HAC and HAHC: the batched actor terms and critic targets against loops, exact values on tiny MDPs, the SB3 surface."""
 
 import copy
+import importlib.util
 import itertools
+import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,11 +23,12 @@ SETTINGS = [
     (HAC, {"critic": "td"}),
     (HAHC, {"critic": "mc"}),
     (HAHC, {"critic": "mc", "correct_first_action": True}),
+    (HAHC, {"critic": "mc", "weighted_critic_targets": False}),
     (HAHC, {"critic": "expected_sarsa"}),
     (HAHC, {"critic": "expected_sarsa", "policy_kwargs": {"probability_floor": 1e-3}}),
     (HAC, {"critic": "td", "policy_kwargs": {"probability_floor": 1e-3}}),
 ]
-IDS = ["hac-mc", "hac-td", "hahc-mc", "hahc-mc-first", "hahc-es", "hahc-es-floor", "hac-td-floor"]
+IDS = ["hac-mc", "hac-td", "hahc-mc", "hahc-mc-first", "hahc-mc-ordinary", "hahc-es", "hahc-es-floor", "hac-td-floor"]
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -74,11 +78,12 @@ def test_td_and_mc_value_targets_match_reference(seed):
 
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("correct_first_action", [False, True])
-def test_hindsight_value_targets_match_reference(seed, correct_first_action):
+@pytest.mark.parametrize("weighted", [True, False])
+def test_hindsight_value_targets_match_reference(seed, correct_first_action, weighted):
     lengths, mask, log_probs, original, rewards, _, _, _, _ = random_batch(seed)
-    got = hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), t(rewards), correct_first_action).numpy()
-    expected = reference.hindsight_value_targets(log_probs, original, lengths, rewards, correct_first_action)
-    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)
+    got = hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), t(rewards), correct_first_action, weighted)
+    expected = reference.hindsight_value_targets(log_probs, original, lengths, rewards, correct_first_action, weighted)
+    np.testing.assert_allclose(got.numpy(), expected, rtol=1e-9, atol=1e-12)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -102,8 +107,8 @@ def test_critic_regression_loss_matches_reference():
 def test_on_policy_hindsight_value_targets_are_returns():
     lengths, mask, _, original, rewards, _, _, _, _ = random_batch(1)
     on_policy = np.repeat(original[:, None], rewards.shape[1], axis=1)
-    for correct_first_action in (False, True):
-        got = hindsight.hindsight_value_targets(t(on_policy), t(original), t(mask), t(rewards), correct_first_action)
+    for correct_first_action, weighted in itertools.product((False, True), (False, True)):
+        got = hindsight.hindsight_value_targets(t(on_policy), t(original), t(mask), t(rewards), correct_first_action, weighted)
         np.testing.assert_allclose(got.numpy(), hindsight.returns_to_go(t(rewards)).numpy() * mask[:, None], rtol=1e-12)
 
 
@@ -117,6 +122,13 @@ def test_hindsight_value_targets_finite_for_extreme_ratios(scale):
     # All the weight goes to (or away from) the first episode: it carries 3x (or 0x) its own rewards.
     expected_first = 3.0 * 4 if scale > 0 else 0.0
     assert float(targets[0, :, 0].mean()) == pytest.approx(expected_first, rel=1e-5, abs=1e-5)
+    # Ordinary targets: no NaN from an overflowing ratio times a zero reward, finite wherever the rewards are 0.
+    rewards = th.ones(3, 2, 4)
+    rewards[0] = 0.0
+    mask[2, 2:] = False
+    targets = hindsight.hindsight_value_targets(log_probs, th.zeros(3, 4), mask, rewards * mask.unsqueeze(1), True, False)
+    assert not th.isnan(targets).any() and th.isfinite(targets[0]).all()
+    assert float(targets[1, 0, 0]) == pytest.approx(4.0) and float(targets[2, 0, 0]) == pytest.approx(2.0)
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -217,6 +229,45 @@ def test_mc_hindsight_targets_equal_exact_values_on_the_exact_population(seed, c
 
 
 @pytest.mark.parametrize("seed", range(3))
+def test_ordinary_mc_hindsight_targets_are_unbiased_in_batches_of_two(seed):
+    """
+    Exact expectation over every batch of two episodes drawn from the behaviour policy: the ordinary
+    (unweighted) targets of the first episode average to ``V^pi(s, g)`` at every state it visits; the weighted
+    targets of eq. 3.10 do not (their normaliser depends on the other episode).
+    """
+    mdp = TreeMDP(seed, traps=True)
+    histories = mdp.episodes()
+    probability = {h: np.prod([mdp.behaviour[h[:k]][a] for k, a in enumerate(h)]) for h in histories}
+    pairs = list(itertools.product(histories, repeat=2))
+    targets = {}
+    for weighted in (False, True):
+        per_pair = []
+        for pair in pairs:
+            log_probs, original, rewards, _, mask = mdp.batch(list(pair))
+            per_pair.append(
+                hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), t(rewards), True, weighted)[0].numpy()
+            )
+        targets[weighted] = per_pair
+    largest_weighted_error, checked = 0.0, 0
+    for node in mdp.nodes:
+        if mdp.terminal(node) or not node or any(mdp.terminal(node[:k]) for k in range(1, len(node))):
+            continue
+        through = [k for k, (first, _) in enumerate(pairs) if first[: len(node)] == node]
+        weights = np.array([probability[pairs[k][0]] * probability[pairs[k][1]] for k in through])
+        for g in range(N_GOALS):
+            if any(mdp.achieved[node[:k]] == g for k in range(1, len(node) + 1)):
+                continue  # the relabelled episode ended at or before this state
+            exact = mdp.v(node, g)
+            ordinary = np.average([targets[False][k][g, len(node)] for k in through], weights=weights)
+            weighted = np.average([targets[True][k][g, len(node)] for k in through], weights=weights)
+            assert ordinary == pytest.approx(exact, rel=1e-9, abs=1e-9)
+            largest_weighted_error = max(largest_weighted_error, abs(weighted - exact))
+            checked += 1
+    assert checked > 0
+    assert largest_weighted_error > 1e-3
+
+
+@pytest.mark.parametrize("seed", range(3))
 def test_expected_sarsa_fixed_point_is_exact_q(seed):
     """Iterating the batched Expected SARSA target on a tabular Q converges to Q^pi of every goal (traps included)."""
     mdp = TreeMDP(seed, traps=True)
@@ -278,7 +329,7 @@ def uneven_batch(model):
 
 
 def expected_losses(model, policy, data):
-    """The policy and critic losses of one update, from the references and the networks before it."""
+    """The policy and critic losses of one update, and the actor's sums over rewarded / unrewarded actions."""
     n_episodes, n_goals = data.actions.shape[0], data.goals.shape[0]
     goals = th.cat([data.goals.unsqueeze(0).expand(n_episodes, -1, -1), data.desired_goals.unsqueeze(1)], dim=1)
     with th.no_grad():
@@ -302,12 +353,14 @@ def expected_losses(model, policy, data):
     elif model.critic == "mc":
         predictions = values[..., :-1]
         targets = reference.hindsight_value_targets(
-            log_probs, log_probs[:, n_goals], lengths, rewards, model.correct_first_action
+            log_probs, log_probs[:, n_goals], lengths, rewards, model.correct_first_action, model.weighted_critic_targets
         )
     else:
         predictions = np.take_along_axis(out[:, :, :-1], actions[:, None, :, None].repeat(n_goals + 1, 1), -1)[..., 0]
         targets = reference.expected_sarsa_targets(lengths, rewards, alive, out, probs)
-    return policy_loss, reference.masked_mse(predictions, targets, alive)
+    rewarded = goal_rewards != 0
+    signal = float((terms * rewarded).sum()), float((terms * ~rewarded).sum())
+    return policy_loss, reference.masked_mse(predictions, targets, alive), signal
 
 
 @pytest.mark.parametrize("algo,kwargs", SETTINGS, ids=IDS)
@@ -325,9 +378,11 @@ def test_update_losses_match_references(algo, kwargs):
         data = uneven_batch(model)
         before = copy.deepcopy(model.policy)
         stats = model._update(data)
-        policy_loss, critic_loss = expected_losses(model, before, data)
+        policy_loss, critic_loss, (rewarded_term, unrewarded_term) = expected_losses(model, before, data)
         assert losses["policy loss"] == pytest.approx(policy_loss, rel=1e-4, abs=1e-6)
         assert losses["critic loss"] == pytest.approx(critic_loss, rel=1e-4, abs=1e-6)
+        assert stats["rewarded_term"] == pytest.approx(rewarded_term, rel=1e-4, abs=1e-6)
+        assert stats["unrewarded_term"] == pytest.approx(unrewarded_term, rel=1e-4, abs=1e-6)
     for key in ("policy_loss", "critic_loss", "explained_variance", "advantage", "effective_sample_size"):
         assert key in stats
 
@@ -391,3 +446,46 @@ def test_registry_and_bad_arguments():
         HAHC("MultiInputPolicy", BITS, critic="td", device="cpu")
     with pytest.raises(ValueError, match="critic_steps"):
         HAHC("MultiInputPolicy", BITS, critic_steps=0, device="cpu")
+
+
+# --------------------------------------------------------------------------------------------------------------
+# benchmarks/eq310_as_printed.py: the experiment's estimator against a loop
+# --------------------------------------------------------------------------------------------------------------
+def _printed_eq310_reference(log_probs, original, lengths, rewards, alive):
+    """target[g, u] = sum_i sum_{j>=u} r rho / sum_i sum_{j>=u} rho over the alive steps, shared by the episodes."""
+    n_episodes, n_goals, horizon = log_probs.shape
+    targets = np.zeros((n_episodes, n_goals, horizon))
+    for g in range(n_goals):
+        for u in range(horizon):
+            numerator = denominator = 0.0
+            for i in range(n_episodes):
+                if u >= lengths[i] or not alive[i, g, u]:
+                    continue
+                for j in range(u, lengths[i]):
+                    if alive[i, g, j]:
+                        rho = math.exp(sum(log_probs[i, g, m] - original[i, m] for m in range(u + 1, j + 1)))
+                        numerator += rewards[i, g, j] * rho
+                        denominator += rho
+            for i in range(n_episodes):
+                if u < lengths[i] and alive[i, g, u]:
+                    targets[i, g, u] = numerator / denominator
+    return targets
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_printed_eq310_targets_match_reference(seed):
+    spec = importlib.util.spec_from_file_location("eq310", Path(__file__).parents[1] / "benchmarks" / "eq310_as_printed.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    lengths, mask, log_probs, original, rewards, alive, _, _, _ = random_batch(seed)
+    rewards = np.abs(rewards) * alive
+    got = module.printed_eq310_targets(t(log_probs), t(original), t(mask), t(rewards), t(alive)).numpy()
+    expected = _printed_eq310_reference(log_probs, original, lengths, rewards, alive)
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)
+    # on-policy: the batch's return from u over its number of remaining steps
+    on_policy = np.repeat(original[:, None], log_probs.shape[1], axis=1)
+    got = module.printed_eq310_targets(t(on_policy), t(original), t(mask), t(rewards), t(alive)).numpy()
+    returns = (hindsight.returns_to_go(t(rewards)).numpy() * alive).sum(0)
+    remaining = (np.flip(np.flip(alive, -1).cumsum(-1), -1) * alive).sum(0)
+    expected = np.where(alive, np.divide(returns, remaining, out=np.zeros_like(returns), where=remaining > 0), 0.0)
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)

@@ -50,7 +50,9 @@ sb3_hindsight/BitFlipping16-v0: &bitflip16
   batch_size: 2
   n_batches: 15000
   eval_freq: 150
-  # Our search on 16 bits (critic="mc" and "expected_sarsa", with the probability floor): a slower actor than on 8 bits
+  # Our search on 16 bits (critic="mc" and "expected_sarsa", with the probability floor): a slower actor than on 8 bits.
+  # weighted_critic_targets: false (ordinary importance sampling) makes a critic rate of 1e-6 harmless (6.22 against
+  # 4.41 with the weighted targets) but no better than this setting.
   learning_rate: !!float 1e-4
   critic_learning_rate: !!float 1e-7
 

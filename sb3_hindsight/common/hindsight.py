@@ -261,6 +261,7 @@ def hindsight_value_targets(
     action_mask: th.Tensor,
     rewards: th.Tensor,
     correct_first_action: bool = False,
+    weighted: bool = True,
 ) -> th.Tensor:
     """
     Monte-Carlo value targets of every hindsight goal by weighted per-decision importance sampling (eq. 3.10).
@@ -284,11 +285,19 @@ def hindsight_value_targets(
     ``sum_a pi(a|s_u,g_i) Q(s_u, a, g)`` rather than ``V(s_u, g)`` for a hindsight goal. ``correct_first_action``
     starts the products at ``a_u`` instead (``rho = prod_{m=u}^{j}``), whose target estimates ``V(s_u, g)``.
 
+    ``weighted=False`` drops the normalisation (ordinary per-decision importance sampling,
+    ``target = sum_{j >= u} rewards[i, g, j] * rho[i, g, u, j]``): each episode's target is then an unbiased
+    estimate for its own state, whereas the weighted target of a small batch is not (with two episodes of which
+    one reaches ``g``, the one that does gets up to twice its return). Unlike the weighted targets (at most ``E``
+    times a return), ordinary ones are unbounded: a ratio product that overflows gives an infinite target, which
+    stops training with the critic loss's error rather than a NaN.
+
     :param log_probs: ``[E, G, T]`` log-probabilities under the goals.
     :param original_log_probs: ``[E, T]`` log-probabilities under the original goals.
     :param action_mask: ``[E, T]`` real actions.
     :param rewards: ``[E, G, T]`` relabelled rewards (cut after the goal is first achieved).
     :param correct_first_action: include ``a_u``'s ratio (``V`` target) instead of the thesis's ``a_{u+1}``.
+    :param weighted: normalise over the episodes of the batch (eq. 3.10); ``False``: ordinary importance sampling.
     :return: ``[E, G, T]`` targets of ``V(s_u, g, u)`` (0 at padded slots); they carry no gradient.
     """
     n_episodes, n_goals, horizon = log_probs.shape
@@ -299,11 +308,15 @@ def hindsight_value_targets(
         start = log_rho_cum  # prod over a_0 .. a_u
     # [E, G, U, J]: log of prod over a_{u+1} .. a_j (or a_u .. a_j); meaningful where j >= u.
     log_rho = log_rho_cum.unsqueeze(2) - start.unsqueeze(3)
-    weights = normalized_weights(log_rho.reshape(n_episodes, n_goals * horizon, horizon), action_mask)
-    weights = weights.reshape(n_episodes, n_goals, horizon, horizon)
-    n_alive = action_mask.sum(0).to(weights.dtype)  # episodes with an action a_j
     later = th.ones(horizon, horizon, dtype=th.bool, device=log_probs.device).triu()  # [U, J]: j >= u
-    contributions = weights * n_alive * rewards.unsqueeze(2) * later
+    if weighted:
+        weights = normalized_weights(log_rho.reshape(n_episodes, n_goals * horizon, horizon), action_mask)
+        n_alive = action_mask.sum(0).to(weights.dtype)  # episodes with an action a_j
+        weights = weights.reshape(n_episodes, n_goals, horizon, horizon) * n_alive
+    else:
+        weights = th.exp(log_rho.masked_fill(~later, 0.0)) * action_mask.reshape(n_episodes, 1, 1, horizon)
+    # A ratio that overflows must not turn a zero reward (or a padded slot) into NaN.
+    contributions = th.where(rewards.unsqueeze(2) != 0, weights * rewards.unsqueeze(2), 0.0) * later
     return contributions.sum(-1).detach() * action_mask.unsqueeze(1)
 
 

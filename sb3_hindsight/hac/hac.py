@@ -165,6 +165,10 @@ class _ActorCritic(HindsightAlgorithm):
         stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
         n_alive = data.goal_alive.sum()
         stats["advantage"] = float(advantages.sum() / n_alive) if int(n_alive) > 0 else 0.0
+        # Where the actor's signal comes from: the actions whose relabelled reward is non-zero, or the critic alone.
+        rewarded = data.goal_rewards != 0
+        stats["rewarded_term"] = float(terms.detach()[rewarded].sum())
+        stats["unrewarded_term"] = float(terms.detach()[~rewarded].sum())
         stats["effective_sample_size"] = float(hindsight.effective_sample_size(weights, data.action_mask))
         return stats
 
@@ -186,8 +190,10 @@ class HAC(_ActorCritic):
     horizon)`` feeds it normalised to ``(0, 1]``.
 
     Logged: ``train/policy_loss``, ``train/critic_loss``, ``train/explained_variance`` (critic predictions
-    against their targets before the step), ``train/advantage`` (mean over the relabelled actions) and
-    ``train/effective_sample_size`` (of the importance weights).
+    against their targets before the step), ``train/advantage`` (mean over the relabelled actions),
+    ``train/rewarded_term`` / ``train/unrewarded_term`` (the batch's sums of the actor's factor ``w * A`` over the
+    actions whose relabelled reward is non-zero / zero) and ``train/effective_sample_size`` (of the importance
+    weights).
 
     :param policy: policy alias or class.
     :param env: GoalEnv (VecEnv, env or env id).

@@ -46,6 +46,9 @@ class HAHC(_ActorCritic):
         the rewards that follow state ``s_t`` start at ``a_{t+1}``, so ``s_t``'s own action is not corrected and
         the target estimates ``sum_a pi(a|s_t,g_i) Q(s_t,a,g)``. ``True``: they start at ``a_t``, and the target
         estimates ``V(s_t, g)`` of the policy itself.
+    :param weighted_critic_targets: Monte-Carlo critic only. ``True`` (eq. 3.10): weighted importance sampling, the
+        ratios normalised over the episodes of the batch. ``False``: ordinary per-decision importance sampling,
+        whose target is unbiased for each episode's own state.
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -63,9 +66,11 @@ class HAHC(_ActorCritic):
         critic_steps: int = 1,
         max_active_goals: int | None = None,
         correct_first_action: bool = False,
+        weighted_critic_targets: bool = True,
         **kwargs: Any,
     ) -> None:
         self.correct_first_action = correct_first_action
+        self.weighted_critic_targets = weighted_critic_targets
         super().__init__(
             policy,
             env,
@@ -109,7 +114,12 @@ class HAHC(_ActorCritic):
         if self.critic == "mc":
             original_log_probs = log_probs[:, -1]
             targets = hindsight.hindsight_value_targets(
-                log_probs, original_log_probs, data.action_mask, rewards, self.correct_first_action
+                log_probs,
+                original_log_probs,
+                data.action_mask,
+                rewards,
+                self.correct_first_action,
+                self.weighted_critic_targets,
             )
             return critic_out[:, :, :-1, 0], targets * alive, alive
         assert probs is not None

@@ -1,0 +1,109 @@
+"""HAHC's Monte-Carlo critic with eq. 3.10 as the thesis prints it (an experiment, not a package option).
+
+The package's HAHC_MC (:func:`sb3_hindsight.common.hindsight.hindsight_value_targets`) normalises each reward's ratio
+over the episodes and gives every episode its own target. Eq. 3.10 as printed is one estimate per (goal, time step),
+shared by the episodes, whose denominator sums the ratios over the remaining steps as well as over the episodes::
+
+    target[g, u] = sum_i sum_{j >= u} r[i, g, j] rho[i, g, u, j]  /  sum_i sum_{j >= u} rho[i, g, u, j]
+
+with ``rho[i, g, u, j] = prod_{m=u+1}^{j} pi(a_m|s_m,g) / pi(a_m|s_m,g_i)`` and both sums over the steps of the
+relabelled episodes (an episode counts from the step ``u`` it reaches). On-policy it is the batch's return from
+``u`` divided by its number of remaining steps. This script trains that variant with the runner's protocol into a
+results folder (resumable; label ``HAHC_MC-floor-as-printed``), so ``sb3-hindsight report`` shows it beside the
+package's rows.
+
+Usage (the runs in benchmarks/results/search/bitflip16-floor)::
+
+    python benchmarks/eq310_as_printed.py -f benchmarks/results/search/bitflip16-floor --seeds 0 1 \\
+        --critic-rates 1e-4 1e-5 1e-6
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import torch as th
+
+import sb3_hindsight
+from sb3_hindsight import HAHC
+from sb3_hindsight.common import hindsight
+from sb3_hindsight.common.episode_buffer import HindsightData
+from sb3_hindsight.experiments.config import default_config_file, parse_hyperparams, resolve_run_config
+from sb3_hindsight.experiments.runner import run_single
+
+ALGO = "hahc_as_printed"
+FLOOR_POLICY = (
+    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
+)
+
+
+def printed_eq310_targets(
+    log_probs: th.Tensor, original_log_probs: th.Tensor, action_mask: th.Tensor, rewards: th.Tensor, alive: th.Tensor
+) -> th.Tensor:
+    """
+    Eq. 3.10 as printed, batched: ``[E, G, T]`` targets, the same for every episode alive at ``(g, u)``.
+
+    :param log_probs: ``[E, G, T]`` log-probabilities under the goals.
+    :param original_log_probs: ``[E, T]`` under the episodes' own goals.
+    :param action_mask: ``[E, T]`` real actions.
+    :param rewards: ``[E, G, T]`` relabelled rewards (non-negative).
+    :param alive: ``[E, G, T]`` steps of the relabelled episodes.
+    """
+    horizon = log_probs.shape[-1]
+    log_rho_cum = hindsight.log_ratio_cumsum(log_probs, original_log_probs, action_mask)
+    log_rho = log_rho_cum.unsqueeze(2) - log_rho_cum.unsqueeze(3)  # [E, G, U, J]: prod over a_{u+1} .. a_j
+    later = th.ones(horizon, horizon, dtype=th.bool, device=log_probs.device).triu()
+    counted = later & alive.unsqueeze(2) & alive.unsqueeze(3)
+    log_rho = log_rho.masked_fill(~counted, float("-inf"))
+    log_denominator = th.logsumexp(log_rho, dim=(0, 3))  # [G, U], sums over episodes and remaining steps
+    log_numerator = th.logsumexp(log_rho + th.log(rewards.clamp(min=0.0)).unsqueeze(2), dim=(0, 3))
+    shared = th.nan_to_num(th.exp(log_numerator - log_denominator), nan=0.0)
+    return (shared.unsqueeze(0) * alive).detach()
+
+
+class PrintedEq310HAHC(HAHC):
+    """HAHC with the Monte-Carlo critic regressed on :func:`printed_eq310_targets`."""
+
+    def _critic_loss(
+        self,
+        data: HindsightData,
+        critic_out: th.Tensor,
+        rewards: th.Tensor,
+        alive: th.Tensor,
+        log_probs: th.Tensor,
+        probs: th.Tensor | None,
+    ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        assert self.critic == "mc", "eq. 3.10 is the Monte-Carlo critic's"
+        targets = printed_eq310_targets(log_probs, log_probs[:, -1], data.action_mask, rewards, alive)
+        return critic_out[:, :, :-1, 0], targets, alive
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("-f", "--folder", required=True, help="results folder")
+    parser.add_argument("--env", default="sb3_hindsight/BitFlipping16-v0")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    parser.add_argument("--critic-rates", type=float, nargs="+", default=[1e-4, 1e-5, 1e-6])
+    parser.add_argument("--learning-rate", type=float, default=1e-4)
+    args = parser.parse_args()
+
+    sb3_hindsight.ALGOS[ALGO] = PrintedEq310HAHC  # the runner builds models from this registry
+    for critic_rate in args.critic_rates:
+        for seed in args.seeds:
+            hyperparams = parse_hyperparams(["critic=mc", FLOOR_POLICY, f"learning_rate={args.learning_rate}"])
+            hyperparams["critic_learning_rate"] = critic_rate
+            config = resolve_run_config(
+                ALGO,
+                args.env,
+                seed=seed,
+                conf_file=default_config_file("hahc"),
+                hyperparams=hyperparams,
+                label="HAHC_MC-floor-as-printed",
+            )
+            run_dir, summary, trained = run_single(config, args.folder)
+            note = "" if trained else " (finished before)"
+            print(f"critic {critic_rate:g} seed {seed}: {summary['average_performance']:.3f}{note} -> {run_dir}")
+
+
+if __name__ == "__main__":
+    main()
