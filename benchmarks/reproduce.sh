@@ -160,6 +160,9 @@ search_actor_critics() {
     sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
       --grid learning_rate=5e-3,1e-3,5e-4 critic_learning_rate=1e-3,1e-5,1e-6,1e-7
   done
+  # Ordinary importance sampling for the Monte-Carlo critic's targets (weighted_critic_targets=False), at 1e-3
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-ordinary --hyperparams critic=mc \
+    weighted_critic_targets=False learning_rate=1e-3 --grid critic_learning_rate=1e-3,1e-4,1e-5,1e-6
 }
 
 # Empty room: the rates of the variants with a value network of their own (bit flipping 8's do not transfer).
@@ -178,6 +181,11 @@ search_empty_room() {
     sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=$critic \
       --grid learning_rate=1e-3,5e-4 critic_learning_rate=1e-4,1e-5,1e-6
   done
+  # HAHC_MC's critic rate above the definitive rows' 1e-7 (at their 5e-4), with the weighted and the ordinary targets
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 \
+    --grid critic_learning_rate=1e-5,1e-6
+  sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-ordinary --hyperparams critic=mc \
+    weighted_critic_targets=False learning_rate=5e-4 --grid critic_learning_rate=1e-4,1e-5,1e-6
 }
 
 # Four rooms, HPG's policy rate (the other estimators take empty room's rates), and HPG+B-floor's.

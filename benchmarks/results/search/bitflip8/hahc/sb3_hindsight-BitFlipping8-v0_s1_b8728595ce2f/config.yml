@@ -1,0 +1,34 @@
+config:
+  algo: hahc
+  env_id: sb3_hindsight/BitFlipping8-v0
+  seed: 1
+  n_batches: 2000
+  eval_freq: 20
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')
+    learning_rate: 0.001
+    critic: mc
+    critic_learning_rate: 1.0e-06
+    max_active_goals: 8
+    batch_size: 2
+    weighted_critic_targets: false
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: HAHC_MC-ordinary
+  config_key: sb3_hindsight/BitFlipping8-v0
+seed: 1
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: b48f60ea9949cd7938d2cc2f563cc85137117a26
+  dirty: false
+label: HAHC_MC-ordinary
+setting_hash: dbcba8f1c60c
+run_hash: b8728595ce2f
