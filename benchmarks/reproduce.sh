@@ -204,6 +204,12 @@ search_four_rooms() {
   sweep --algo hpg --env $env --seed 3 --runs 11 -f $f --label HPG+B-floor-frozen --hyperparams baseline=True \
     "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=0
   sweep --algo hpg --env $env --seed 3 --runs 11 -f $f --hyperparams learning_rate=1e-3
+  # Is it the baseline? Its network draws from torch's generator after the actor's, so the same seed samples other
+  # actions: the baseline replaced by constants (b = 0 makes the update exactly HPG's), and HPG with the floor on more
+  # seeds
+  python benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds 3 4 5 6 7 8 9 10 11 12 13
+  python benchmarks/constant_baseline.py -f $f/constant-baseline --values -0.015 0.015 --seeds 3 4
+  sweep --algo hpg --env $env --seed 3 --runs 23 -f $f --label HPG-floor --hyperparams "$FLOOR_POLICY" learning_rate=1e-3
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
 }

@@ -1,0 +1,70 @@
+"""HPG+B with its baseline frozen at a constant (an experiment, not a package option).
+
+With ``baseline_learning_rate=0`` the baseline keeps its initial output, which is within +-0.015 of zero; on four rooms
+at batch size 2 that frozen baseline still leaves 5 of 11 seeds stuck on a policy that takes one action everywhere,
+where HPG takes off on all 11 (benchmarks/results/search/fourrooms-takeoff). The baseline's only effect on the
+actor is the term ``-w[i,g,t] * b(s_t, g, t)`` added to each action's return. Before the first rewards it is the
+whole signal: a negative ``b`` raises the log-probability of every action taken, a positive ``b`` lowers it. This
+script replaces the initial baseline by a constant ``b`` (the output layer's weights set to 0, its bias to ``b``),
+keeps it frozen, and trains with the runner's protocol, one results folder per constant (``b<value>``, label
+``HPG+B-floor-b<value>``), so that ``sb3-hindsight report`` shows them beside the other rows.
+
+Usage (the runs in benchmarks/results/search/fourrooms-takeoff/constant-baseline)::
+
+    python benchmarks/constant_baseline.py -f benchmarks/results/search/fourrooms-takeoff/constant-baseline \\
+        --values -0.015 0.015 --seeds 3 4 5 6 7 8 9 10 11 12 13
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import torch as th
+
+from sb3_hindsight.experiments import runner
+from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
+
+FLOOR_POLICY = (
+    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
+)
+
+
+def constant_baseline_builder(value: float, build_model: Any = runner.build_model) -> Any:
+    """``runner.build_model`` whose models start with the baseline ``b(s, g, t) = value`` everywhere."""
+
+    def build(*args: Any, **kwargs: Any) -> Any:
+        model = build_model(*args, **kwargs)
+        output_layer = model.policy.critic.head[-1]
+        with th.no_grad():
+            output_layer.weight.zero_()
+            output_layer.bias.fill_(value)
+        return model
+
+    return build
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("-f", "--folder", required=True, type=Path, help="results folder (one subfolder per value)")
+    parser.add_argument("--env", default="sb3_hindsight/FourRooms-v0")
+    parser.add_argument("--values", type=float, nargs="+", default=[-0.015, 0.015])
+    parser.add_argument("--seeds", type=int, nargs="+", default=list(range(3, 14)))
+    parser.add_argument("--learning-rate", type=float, default=1e-3)
+    args = parser.parse_args()
+
+    hyperparams = parse_hyperparams(["baseline=True", FLOOR_POLICY, f"learning_rate={args.learning_rate}"])
+    hyperparams["baseline_learning_rate"] = 0.0  # frozen: Adam at rate 0 leaves the constant unchanged
+    for value in args.values:
+        runner.build_model = constant_baseline_builder(value)
+        for seed in args.seeds:
+            label = f"HPG+B-floor-b{value:+g}"
+            config = resolve_run_config("hpg", args.env, seed=seed, hyperparams=hyperparams, label=label)
+            run_dir, summary, trained = runner.run_single(config, args.folder / f"b{value:+g}")
+            note = "" if trained else " (finished before)"
+            print(f"b {value:+g} seed {seed}: {summary['average_performance']:.3f}{note} -> {run_dir}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
