@@ -26,9 +26,8 @@ import torch as th
 from sb3_hindsight.experiments import runner
 from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
 
-FLOOR_POLICY = (
-    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
-)
+from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
+
 
 
 def constant_baseline_builder(value: float, build_model: Any = runner.build_model) -> Any:

@@ -31,9 +31,8 @@ from tensorboard.backend.event_processing.event_accumulator import EventAccumula
 from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
 from sb3_hindsight.experiments.runner import train_into
 
-FLOOR_POLICY = (
-    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
-)
+from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
+
 SCALARS = ("rewarded_term", "unrewarded_term", "advantage", "explained_variance")
 
 

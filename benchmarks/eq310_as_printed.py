@@ -31,10 +31,9 @@ from sb3_hindsight.common.episode_buffer import HindsightData
 from sb3_hindsight.experiments.config import default_config_file, parse_hyperparams, resolve_run_config
 from sb3_hindsight.experiments.runner import run_single
 
+from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
+
 ALGO = "hahc_as_printed"
-FLOOR_POLICY = (
-    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
-)
 
 
 def printed_eq310_targets(

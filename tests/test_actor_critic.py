@@ -473,8 +473,10 @@ def _printed_eq310_reference(log_probs, original, lengths, rewards, alive):
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_printed_eq310_targets_match_reference(seed):
-    spec = importlib.util.spec_from_file_location("eq310", Path(__file__).parents[1] / "benchmarks" / "eq310_as_printed.py")
+def test_printed_eq310_targets_match_reference(seed, monkeypatch):
+    benchmarks = Path(__file__).parents[1] / "benchmarks"
+    monkeypatch.syspath_prepend(str(benchmarks))  # as when the script runs from there
+    spec = importlib.util.spec_from_file_location("eq310", benchmarks / "eq310_as_printed.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     lengths, mask, log_probs, original, rewards, alive, _, _, _ = random_batch(seed)
