@@ -9,6 +9,10 @@ script replaces the initial baseline by a constant ``b`` (the output layer's wei
 keeps it frozen, and trains with the runner's protocol, one results folder per constant (``b<value>``, label
 ``HPG+B-floor-b<value>``), so that ``sb3-hindsight report`` shows them beside the other rows.
 
+The answer: at b = 0, where the update is exactly HPG's, the runs lock onto one action as often as with the frozen
+baseline. What differs is the state of torch's generator after the baseline network's initialisation
+(``benchmarks/generator_state.py``).
+
 Usage (the runs in benchmarks/results/search/fourrooms-takeoff/constant-baseline)::
 
     python benchmarks/constant_baseline.py -f benchmarks/results/search/fourrooms-takeoff/constant-baseline \\
@@ -44,6 +48,27 @@ def constant_baseline_builder(value: float, build_model: Any = runner.build_mode
     return build
 
 
+def train_variants(
+    folder: Path, env_id: str, seeds: list[int], hyperparams: dict, variants: list[tuple[str, str, Any]]
+) -> None:
+    """
+    Train HPG with ``hyperparams`` on every seed for each ``(subfolder, label, build_model)`` variant, printing results.
+
+    :param folder: results folder; each variant writes into ``folder / subfolder``
+    :param env_id: environment id
+    :param seeds: run seeds
+    :param hyperparams: the runs' hyperparameters
+    :param variants: ``(subfolder, label, replacement for runner.build_model)``
+    """
+    for subfolder, label, build_model in variants:
+        runner.build_model = build_model
+        for seed in seeds:
+            config = resolve_run_config("hpg", env_id, seed=seed, hyperparams=hyperparams, label=label)
+            run_dir, summary, trained = runner.run_single(config, folder / subfolder)
+            note = "" if trained else " (finished before)"
+            print(f"{label} seed {seed}: {summary['average_performance']:.3f}{note} -> {run_dir}", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-f", "--folder", required=True, type=Path, help="results folder (one subfolder per value)")
@@ -55,14 +80,8 @@ def main() -> None:
 
     hyperparams = parse_hyperparams(["baseline=True", FLOOR_POLICY, f"learning_rate={args.learning_rate}"])
     hyperparams["baseline_learning_rate"] = 0.0  # frozen: Adam at rate 0 leaves the constant unchanged
-    for value in args.values:
-        runner.build_model = constant_baseline_builder(value)
-        for seed in args.seeds:
-            label = f"HPG+B-floor-b{value:+g}"
-            config = resolve_run_config("hpg", args.env, seed=seed, hyperparams=hyperparams, label=label)
-            run_dir, summary, trained = runner.run_single(config, args.folder / f"b{value:+g}")
-            note = "" if trained else " (finished before)"
-            print(f"b {value:+g} seed {seed}: {summary['average_performance']:.3f}{note} -> {run_dir}", flush=True)
+    variants = [(f"b{value:+g}", f"HPG+B-floor-b{value:+g}", constant_baseline_builder(value)) for value in args.values]
+    train_variants(args.folder, args.env, args.seeds, hyperparams, variants)
 
 
 if __name__ == "__main__":

@@ -84,7 +84,10 @@ protocol (5 x 5 search runs and 10 definitive runs per algorithm, env and batch 
 core-hours. The committed reduced runs (``benchmarks/results/reduced/``; 1000 of 40000 batches at batch size 2,
 600 of 12500 at batch size 16, 21 evaluations of 64 / 60 episodes, 2 runs per cell, the configs' learning rate)
 are a small-scale comparison of HPG and GCPG, not the thesis's numbers; they take about 4-7 minutes per run at
-batch size 2 and 12-20 at 16 on one core::
+batch size 2 and 12-20 at 16 on one core. FetchPush at batch size 2 is the one cell whose whole training budget fits
+a CPU: the same part also runs HPG and GCPG there for 40000 batches with an evaluation every 400, as the thesis,
+but 64 greedy episodes per evaluation instead of 512 (one run each, about 1.4 h per run on one core;
+``benchmarks/results/reduced/fetchpush-b40000/``)::
 
     WORKERS=2 bash benchmarks/reproduce.sh large_envs_reduced
 """

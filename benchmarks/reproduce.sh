@@ -207,9 +207,12 @@ search_four_rooms() {
   # Is it the baseline? Its network draws from torch's generator after the actor's, so the same seed samples other
   # actions: the baseline replaced by constants (b = 0 makes the update exactly HPG's), and HPG with the floor on more
   # seeds
-  python benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds 3 4 5 6 7 8 9 10 11 12 13
+  python benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds $(seq 3 25)
   python benchmarks/constant_baseline.py -f $f/constant-baseline --values -0.015 0.015 --seeds 3 4
   sweep --algo hpg --env $env --seed 3 --runs 23 -f $f --label HPG-floor --hyperparams "$FLOOR_POLICY" learning_rate=1e-3
+  # It is the generator's state: HPG-floor from the state HPG+B-floor's construction leaves, and from fresh streams
+  python benchmarks/generator_state.py -f $f/generator-state --modes critic-state --seeds 14 15 16 18
+  python benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 25)
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
 }
@@ -372,6 +375,12 @@ large_envs_reduced() {
       sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size $batch_size --runs "$runs" \
         -f benchmarks/results/reduced/mspacman --n-batches $n_batches --eval-freq $eval_freq --eval-episodes 60
     done
+  done
+  # FetchPush at batch size 2: the thesis's whole training budget (40000 batches, an evaluation every 400) fits a CPU,
+  # about 1.4 h per run on one core with 64 greedy episodes per evaluation instead of the thesis's 512.
+  for algo in hpg gcpg; do
+    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs "${RUNS_LARGE_FULL:-1}" \
+      -f benchmarks/results/reduced/fetchpush-b40000 --eval-episodes 64
   done
 }
 

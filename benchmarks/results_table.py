@@ -90,6 +90,7 @@ THESIS_LARGE = {
     },
 }
 LARGE_BUDGET = {2: 40000, 16: 12500}  # thesis training batches (Table 4.2)
+LARGE_EVAL_EPISODES = {"sb3_hindsight/MsPacmanGoal-v0": 240, "sb3_hindsight/FetchPushDiscrete-v0": 512}
 OPTIMUM = {
     "sb3_hindsight/BitFlipping8-v0": 4.992,
     "sb3_hindsight/BitFlipping16-v0": 9.000,
@@ -105,18 +106,24 @@ DQN_HER_KNOWN = {
 }
 
 
-def load_cells() -> dict[tuple[str, str, int], dict]:
-    """Best setting per (env, label, batch size) from every report under benchmarks/results/ (searches left out)."""
-    cells: dict[tuple[str, str, int], dict] = {}
+def load_entries() -> list[dict]:
+    """The best setting of each (env, label, batch size) of every report under benchmarks/results/ (searches left out)."""
+    entries = []
     for path in sorted(RESULTS.glob("*/*/report/results.json")) + sorted(RESULTS.glob("*/report/results.json")):
         if "search" in path.parts:
             continue
-        for entry in json.loads(path.read_text()):
-            if not entry.get("best"):
-                continue
-            key = (entry["env_id"], entry["label"], int(entry["batch_size"]))
-            if key not in cells or entry["mean"] > cells[key]["mean"]:
-                cells[key] = {**entry, "report": str(path.parent.relative_to(RESULTS))}
+        report = str(path.parent.relative_to(RESULTS))
+        entries += [{**entry, "report": report} for entry in json.loads(path.read_text()) if entry.get("best")]
+    return entries
+
+
+def load_cells(entries: list[dict]) -> dict[tuple[str, str, int], dict]:
+    """Per (env, label, batch size), the entry with the highest mean across reports."""
+    cells: dict[tuple[str, str, int], dict] = {}
+    for entry in entries:
+        key = (entry["env_id"], entry["label"], int(entry["batch_size"]))
+        if key not in cells or entry["mean"] > cells[key]["mean"]:
+            cells[key] = entry
     return cells
 
 
@@ -131,14 +138,20 @@ HEADER = [
 
 
 def _row(
-    env_id: str, label: str, ours: dict | None, thesis: tuple[float, float] | None, thesis_runs: int, note: str = ""
+    env_id: str,
+    label: str,
+    ours: dict | None,
+    thesis: tuple[float, float] | None,
+    thesis_runs: int,
+    note: str = "",
+    comparable: bool = True,
 ) -> str:
     thesis_text = f"{thesis[0]:.2f} ± {thesis[1]:.2f}" if thesis else "—"
     if ours is None:
         return f"| {env_id} | {label} | not run | 0 | {thesis_text} | | | |"
     runs = len(ours["runs"])
     marker = "" if runs >= thesis_runs else " (fewer runs)"
-    difference = f"{ours['mean'] - thesis[0]:+.2f}" if thesis and not note else ""
+    difference = f"{ours['mean'] - thesis[0]:+.2f}" if thesis and comparable else ""
     hyper = _hyper(ours)
     return (
         f"| {env_id} | {label} | {ours['mean']:.2f} ± {ours['std']:.2f}{note} | {runs}{marker} | {thesis_text} | "
@@ -164,18 +177,32 @@ def table(cells: dict[tuple[str, str, int], dict], batch_size: int = 2) -> str:
     return "\n".join(lines)
 
 
-def large_table(cells: dict[tuple[str, str, int], dict]) -> str:
-    """FetchPush and Ms. Pac-man: our reduced-budget runs beside the thesis's full-budget numbers (not comparable)."""
+def large_table(entries: list[dict]) -> str:
+    """
+    FetchPush and Ms. Pac-man: one row per budget we ran, beside the thesis's full-protocol numbers.
+
+    A row with fewer training batches than the thesis is not comparable (no difference shown); fewer evaluation
+    episodes per evaluation only make each point noisier, so those rows show the difference.
+    """
     lines = list(HEADER)
     for env_id, per_batch_size in THESIS_LARGE.items():
         for batch_size, thesis_cells in per_batch_size.items():
             for label, thesis in thesis_cells.items():
-                ours = cells.get((env_id, label, batch_size))
-                note = ""
-                if ours is not None:
-                    n_batches = ours["config"]["n_batches"]
-                    note = f" (REDUCED: {n_batches} of {LARGE_BUDGET[batch_size]} batches)"
-                lines.append(_row(f"{env_id} bs{batch_size}", label, ours, thesis, 10, note))
+                cell = (env_id, label, batch_size)
+                ours = [e for e in entries if (e["env_id"], base_label(e["label"]), int(e["batch_size"])) == cell]
+                ours.sort(key=lambda e: (e["config"]["n_batches"], e["config"]["n_eval_episodes"]))
+                for entry in ours or [None]:
+                    reduced = []
+                    if entry is not None:
+                        n_batches, n_episodes = entry["config"]["n_batches"], entry["config"]["n_eval_episodes"]
+                        if n_batches < LARGE_BUDGET[batch_size]:
+                            reduced.append(f"{n_batches} of {LARGE_BUDGET[batch_size]} batches")
+                        if n_episodes < LARGE_EVAL_EPISODES[env_id]:
+                            reduced.append(f"{n_episodes} of {LARGE_EVAL_EPISODES[env_id]} evaluation episodes")
+                    note = f" (REDUCED: {'; '.join(reduced)})" if reduced else ""
+                    comparable = entry is None or entry["config"]["n_batches"] >= LARGE_BUDGET[batch_size]
+                    row_label = entry["label"] if entry is not None else label
+                    lines.append(_row(f"{env_id} bs{batch_size}", row_label, entry, thesis, 10, note, comparable))
     return "\n".join(lines)
 
 
@@ -213,12 +240,12 @@ def _hyper(entry: dict) -> str:
     return ", ".join(parts)
 
 
-def rst_table(cells: dict[tuple[str, str, int], dict]) -> str:
+def rst_table(cells: dict[tuple[str, str, int], dict], entries: list[dict]) -> str:
     """The same cells as Sphinx list-tables, with the learning curves of every report, for docs/guide/results.rst."""
     out: list[str] = []
     sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2))]
     sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16)))
-    sections.append(("FetchPush and Ms. Pac-man: reduced budgets (CPU) beside the thesis's full budgets", large_table(cells)))
+    sections.append(("FetchPush and Ms. Pac-man: reduced budgets (CPU) beside the thesis's", large_table(entries)))
     columns = ["environment", "algorithm", "ours (mean ± std)", "runs", "thesis (mean ± std)", "difference", "settings"]
     for title, markdown in sections:
         out += [f".. list-table:: {title}", "   :header-rows: 1", ""]
@@ -278,17 +305,18 @@ def update_readme(cells: dict[tuple[str, str, int], dict], readme: Path) -> None
 
 
 def main() -> None:
-    cells = load_cells()
+    entries = load_entries()
+    cells = load_cells(entries)
     text = (RESULTS / "RESULTS.header.md").read_text() if (RESULTS / "RESULTS.header.md").exists() else ""
     out = RESULTS / "RESULTS.md"
     out.write_text(
         f"{text}\n## Average performance, batch size 2\n\n{table(cells, 2)}\n"
         f"\n## Average performance, batch size 16 (HPG/GCPG family)\n\n{table(cells, 16)}\n"
-        f"\n## FetchPush and Ms. Pac-man (reduced budgets; the thesis's numbers are for the full budgets)\n\n"
-        f"{large_table(cells)}\n"
+        f"\n## FetchPush and Ms. Pac-man (reduced budgets on CPU; the thesis's numbers are for its full protocol)\n\n"
+        f"{large_table(entries)}\n"
     )
     docs = Path(__file__).parent.parent / "docs" / "guide" / "results_ours.rst"
-    docs.write_text(rst_table(cells))
+    docs.write_text(rst_table(cells, entries))
     readme = Path(__file__).parent.parent / "README.md"
     update_readme(cells, readme)
     print(f"wrote {out}, {docs} and the table of {readme.name}")

@@ -111,6 +111,26 @@ def test_same_seed_same_learning(algo, kwargs):
     assert not np.allclose(parameters(runs[0]), parameters(other))
 
 
+@pytest.mark.parametrize("algo", [HPG, GCPG])
+def test_frozen_zero_baseline_trains_like_no_baseline(algo):
+    # b = 0 adds nothing to any return: from the same policy and the same torch generator state the +B variant must
+    # take the very same actions and steps (its baseline network only shifts the generator at construction).
+    def actor_after_training(**kwargs) -> np.ndarray:
+        model = algo("MultiInputPolicy", BITS8, seed=3, device="cpu", policy_kwargs=SMALL, **kwargs)
+        if kwargs:
+            with th.no_grad():
+                model.policy.critic.head[-1].weight.zero_()
+                model.policy.critic.head[-1].bias.zero_()
+        th.manual_seed(11)
+        model.learn(400)
+        return th.cat([p.detach().flatten() for p in model.policy.actor.parameters()]).numpy()
+
+    no_baseline = actor_after_training()
+    np.testing.assert_array_equal(no_baseline, actor_after_training(baseline=True, baseline_learning_rate=0.0))
+    # and the test can fail: a baseline that learns changes the actor's steps
+    assert not np.array_equal(no_baseline, actor_after_training(baseline=True, baseline_learning_rate=1e-2))
+
+
 @pytest.mark.parametrize("kwargs", [{}, {"baseline": True}])
 def test_save_load_round_trip(kwargs, tmp_path):
     model = HPG("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL, **kwargs).learn(200)
