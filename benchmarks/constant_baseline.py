@@ -10,8 +10,7 @@ keeps it frozen, and trains with the runner's protocol, one results folder per c
 ``HPG+B-floor-b<value>``), so that ``sb3-hindsight report`` shows them beside the other rows.
 
 The answer: at b = 0, where the update is exactly HPG's, the runs lock onto one action as often as with the frozen
-baseline. What differs is the state of torch's generator after the baseline network's initialisation
-(``benchmarks/generator_state.py``).
+baseline. What decides is the state of torch's generator when training starts (``benchmarks/generator_state.py``).
 
 Usage (the runs in benchmarks/results/search/fourrooms-takeoff/constant-baseline)::
 

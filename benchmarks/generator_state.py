@@ -3,8 +3,8 @@
 HPG+B-floor's baseline network is initialised from torch's generator after the actor, so a run with a baseline
 starts from the same policy as HPG's run of the same seed but samples its actions from a later part of the
 generator's stream. With the baseline frozen at b = 0 the update is exactly HPG's
-(``tests/test_hpg.py::test_frozen_zero_baseline_trains_like_no_baseline``), yet those runs lock onto one action far
-more often than HPG's (benchmarks/results/search/fourrooms-takeoff). This script trains HPG-floor, without any
+(``tests/test_hpg.py::test_frozen_zero_baseline_trains_like_no_baseline``), yet on seeds 3-13 those runs locked onto
+one action far more often than HPG's (benchmarks/results/search/fourrooms-takeoff). This script trains HPG-floor, without any
 baseline code, from the same initial policy with the generator set, after the model is built, to
 
 - ``critic-state``: the state that building the HPG+B-floor model of the same seed leaves, or
@@ -15,7 +15,9 @@ one results folder per mode (label ``HPG-floor-<mode>``), so that ``sb3-hindsigh
 Usage (the runs in benchmarks/results/search/fourrooms-takeoff/generator-state)::
 
     python benchmarks/generator_state.py -f benchmarks/results/search/fourrooms-takeoff/generator-state \\
-        --modes critic-state reseeded --seeds 14 15 16 17 18 19 20 21 22 23 24 25
+        --modes critic-state --seeds 14 15 16 18
+    python benchmarks/generator_state.py -f benchmarks/results/search/fourrooms-takeoff/generator-state \\
+        --modes reseeded --seeds $(seq 14 37)
 """
 
 from __future__ import annotations

@@ -207,12 +207,12 @@ search_four_rooms() {
   # Is it the baseline? Its network draws from torch's generator after the actor's, so the same seed samples other
   # actions: the baseline replaced by constants (b = 0 makes the update exactly HPG's), and HPG with the floor on more
   # seeds
-  python benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds $(seq 3 25)
+  python benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds $(seq 3 37)
   python benchmarks/constant_baseline.py -f $f/constant-baseline --values -0.015 0.015 --seeds 3 4
   sweep --algo hpg --env $env --seed 3 --runs 23 -f $f --label HPG-floor --hyperparams "$FLOOR_POLICY" learning_rate=1e-3
   # It is the generator's state: HPG-floor from the state HPG+B-floor's construction leaves, and from fresh streams
   python benchmarks/generator_state.py -f $f/generator-state --modes critic-state --seeds 14 15 16 18
-  python benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 25)
+  python benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 37)
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
 }
