@@ -70,6 +70,7 @@ from sb3_hindsight.envs.core import goal_success
 from sb3_hindsight.evaluation import GreedyEvalCallback, eval_seed
 from sb3_hindsight.experiments.config import setting_hash
 from sb3_hindsight.experiments.metadata import run_metadata
+from sb3_hindsight.experiments.report import count_noun
 
 #: Algorithm folder name and report label.
 ALGO = "dqn_her"
@@ -384,7 +385,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             flush=True,
         )
     values = np.asarray(performances)
-    print(f"{LABEL} {args.env}: {values.mean():.4f} ± {values.std(ddof=0):.4f} (mean ± population std, {len(values)} seeds)")
+    spread = f"mean ± population std, {count_noun(len(values), 'seed')}"
+    print(f"{LABEL} {args.env}: {values.mean():.4f} ± {values.std(ddof=0):.4f} ({spread})")
     return 0
 
 

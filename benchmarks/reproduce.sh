@@ -7,7 +7,10 @@
 #                search_bs16_four_rooms search_bs16_floor
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
-# Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports).
+#   reference:   dqn_her
+# Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports),
+#   DRY_RUN=1 (train nothing: every sweep lists its runs that are not finished, "to train: <folder>"; the analysis
+#   scripts and the reports are skipped). On the committed results no run is listed.
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
 # see benchmarks/results/RESULTS.md). Seeds: as many as CPU time allowed on a 2-core machine, marked in the
@@ -17,7 +20,9 @@ cd "$(dirname "$0")/.."
 OUT=${OUT:-benchmarks/results/definitive}
 WORKERS=${WORKERS:-1}
 TORCH_INIT="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='default')\""
-sweep() { eval sb3-hindsight sweep --workers "$WORKERS" "$@"; }
+sweep() { eval sb3-hindsight sweep --workers "$WORKERS" ${DRY_RUN:+--dry-run} "$@"; }
+# the analysis scripts train runs of their own, outside the sweeps
+script() { if [ -n "${DRY_RUN:-}" ]; then echo "dry run: skipped python $*"; else python "$@"; fi; }
 
 bitflip8() {
   local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS:-20}
@@ -130,8 +135,12 @@ bs16() {
 search_bitflip8() {
   # At the definitive budget (2000 batches; Table 4.1's search budget is 4000).
   local env=sb3_hindsight/BitFlipping8-v0 f=benchmarks/results/search/bitflip8 runs=${RUNS_SEARCH:-3} budget=""
-  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --grid learning_rate=5e-3,1e-3,5e-4
-  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --grid learning_rate=5e-3,1e-3,5e-4,1e-4,5e-5
+  # baseline_learning_rate=5e-4: the configs' default when these runs were made. Without a baseline it changes
+  # nothing in training, but it is part of the runs' hash, so the command finds the committed runs.
+  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline_learning_rate=5e-4 \
+    --grid learning_rate=5e-3,1e-3,5e-4
+  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline_learning_rate=5e-4 \
+    --grid learning_rate=5e-3,1e-3,5e-4,1e-4,5e-5
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline=True learning_rate=1e-3 \
     --grid baseline_learning_rate=1e-3,1e-4,1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams baseline=True \
@@ -207,12 +216,12 @@ search_four_rooms() {
   # Is it the baseline? Its network draws from torch's generator after the actor's, so the same seed samples other
   # actions: the baseline replaced by constants (b = 0 makes the update exactly HPG's), and HPG with the floor on more
   # seeds
-  python benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds $(seq 3 37)
-  python benchmarks/constant_baseline.py -f $f/constant-baseline --values -0.015 0.015 --seeds 3 4
+  script benchmarks/constant_baseline.py -f $f/constant-baseline --values 0 --seeds $(seq 3 37)
+  script benchmarks/constant_baseline.py -f $f/constant-baseline --values -0.015 0.015 --seeds 3 4
   sweep --algo hpg --env $env --seed 3 --runs 23 -f $f --label HPG-floor --hyperparams "$FLOOR_POLICY" learning_rate=1e-3
   # It is the generator's state: HPG-floor from the state HPG+B-floor's construction leaves, and from fresh streams
-  python benchmarks/generator_state.py -f $f/generator-state --modes critic-state --seeds 14 15 16 18
-  python benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 37)
+  script benchmarks/generator_state.py -f $f/generator-state --modes critic-state --seeds 14 15 16 18
+  script benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 37)
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
 }
@@ -312,7 +321,7 @@ search_bitflip16_floor() {
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor-ordinary-first --hyperparams critic=mc \
     weighted_critic_targets=False correct_first_action=True "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
   # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
-  python benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
+  script benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
   # then (trains its own four runs, ~15 min): python benchmarks/critic_signal.py --env $env --seed 0 \
   #   --out $f/critic_signal.md --setting "frozen: learning_rate=1e-4 critic_learning_rate=0" \
   #   --setting "weighted 1e-6: learning_rate=1e-4 critic_learning_rate=1e-6" \
@@ -421,12 +430,22 @@ bitflip8_b5000() {
     --hyperparams critic=expected_sarsa learning_rate=1e-3 critic_learning_rate=1e-6
 }
 
+# The reference row: SB3's DQN + HerReplayBuffer under the same protocol and budgets (benchmarks/dqn_her.py).
+dqn_her() {
+  local f=benchmarks/results/dqn_her
+  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds 0 1 --n-batches 2000 --eval-freq 20 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 --n-batches 2200 --eval-freq 22 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 --n-batches 15000 --eval-freq 150 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 -f $f
+  [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || sb3-hindsight report $f
+}
+
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
   search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms search_bs16_four_rooms search_bs16_floor
-  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced)
+  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced dqn_her)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
-[ -n "${NO_REPORTS:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done
+[ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

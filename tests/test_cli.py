@@ -7,6 +7,7 @@ import os
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -205,11 +206,27 @@ def test_git_revision_and_dirty_flag(tmp_path):
     git_revision.cache_clear()
 
 
+def test_dry_run_lists_unfinished_runs_and_trains_nothing(tmp_path, capsys):
+    argv = ["sweep", "--algo", "hpg", "--env", ENV, "--runs", "2", "--workers", "1", "-f", str(tmp_path), *TINY]
+    assert cli.main([*argv, "--dry-run"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    listed = [line.removeprefix("to train: ") for line in lines if line.startswith("to train: ")]
+    assert len(listed) == 2 and not (tmp_path / "hpg").exists()
+    assert cli.main([*argv, "--runs", "1"]) == 0  # train seed 0 only
+    capsys.readouterr()
+    assert cli.main([*argv, "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert "sweep: dry run, 1 finished, 1 to train" in out and f"to train: {listed[1]}" in out
+    assert sorted(p.name for p in (tmp_path / "hpg").iterdir() if not p.name.startswith(".")) == [Path(listed[0]).name]
+
+
 def test_failed_runs_do_not_stop_a_sweep(tmp_path, capsys):
     argv = ["sweep", "--algo", "hpg", "--env", ENV, "--runs", "1", "--workers", "1", "-f", str(tmp_path), *TINY]
     argv += ["--grid", "max_active_goals=0,1"]  # 0 is rejected by the algorithm: that run fails, the other trains
     assert cli.main(argv) == 1
     captured = capsys.readouterr()
-    assert "1 runs trained, 0 skipped (finished before), 1 failed" in captured.out
+    assert "2 settings x 1 seed = 2 runs" in captured.out
+    assert "1 run trained, 0 skipped (finished before), 1 failed" in captured.out
+    assert "(1 run)" in captured.out and "(1 runs)" not in captured.out  # the summary line of the setting that trained
     assert "max_active_goals" in captured.err
     assert len([p for p in (tmp_path / "hpg").iterdir() if not p.name.startswith(".")]) == 1

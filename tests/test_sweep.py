@@ -105,7 +105,8 @@ def test_resume_after_kill(tmp_path):
     assert 1 <= len(before) < 6, "the kill should land mid-sweep"
     assert all(set(files) == RUN_FILES for files in before.values())  # finished runs are complete
     out = run(command)
-    assert f"{6 - len(before)} runs trained, {len(before)} skipped" in out.stdout
+    trained = 6 - len(before)
+    assert f"{trained} run{'' if trained == 1 else 's'} trained, {len(before)} skipped" in out.stdout
     after = {d.name: fingerprint(d) for d in run_dirs(log_folder)}
     assert len(after) == 6 and all(set(files) == RUN_FILES for files in after.values())
     assert {name: after[name] for name in before} == before  # finished runs were not re-run or touched

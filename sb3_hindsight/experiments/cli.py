@@ -95,6 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="local process pool (default) or Ray (a local Ray without --address)",
     )
+    sweep.add_argument("--dry-run", action="store_true", help="list the runs that are not finished yet and train nothing")
 
     report = commands.add_parser("report", help="tables and plots in the thesis's format from a results folder")
     report.add_argument("log_folder", help="results root (searched recursively for evaluations.npz)")
@@ -189,7 +190,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     import numpy as np
     from tqdm.auto import tqdm
 
-    from sb3_hindsight.experiments.runner import expand_sweep, load_summary, run_dir_for, run_sweep
+    from sb3_hindsight.experiments.report import count_noun
+    from sb3_hindsight.experiments.runner import expand_sweep, is_finished, load_summary, run_dir_for, run_sweep
 
     _, allowed = _validated(args)
     if args.runs < 1:
@@ -199,7 +201,17 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     settings = grid_settings(grid)
     seeds = [args.seed + i for i in range(args.runs)]
     configs = expand_sweep(lambda setting, seed: _resolve(args, seed, {**overrides, **setting}, allowed), settings, seeds)
-    print(f"sweep: {len(settings)} settings x {len(seeds)} seeds = {len(configs)} runs in {args.log_folder}", flush=True)
+    print(
+        f"sweep: {count_noun(len(settings), 'setting')} x {count_noun(len(seeds), 'seed')} = "
+        f"{count_noun(len(configs), 'run')} in {args.log_folder}",
+        flush=True,
+    )
+    if args.dry_run:
+        to_train = [config for config in configs if not is_finished(run_dir_for(config, args.log_folder))]
+        for config in to_train:
+            print(f"to train: {run_dir_for(config, args.log_folder)}")
+        print(f"sweep: dry run, {len(configs) - len(to_train)} finished, {len(to_train)} to train", flush=True)
+        return 0
     result = run_sweep(
         configs,
         args.log_folder,
@@ -213,7 +225,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         on_result=lambda run_dir, summary: tqdm.write(_summary_line(run_dir, summary), file=sys.stdout),
     )
     print(
-        f"sweep: {len(result.finished)} runs trained, {len(result.skipped)} skipped (finished before), "
+        f"sweep: {count_noun(len(result.finished), 'run')} trained, {len(result.skipped)} skipped (finished before), "
         f"{len(result.failed)} failed",
         flush=True,
     )
@@ -226,7 +238,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             params = ", ".join(f"{k}={v}" for k, v in sorted(config.hyperparams.items()) if k in grid)
             labels[config.setting_hash()] = f"{config.display_label()} {params}".strip()
     for key, values in sorted(by_setting.items(), key=lambda kv: -(np.mean(kv[1]) - np.std(kv[1]))):
-        print(f"  {labels[key]} [{key}]: {np.mean(values):.4f} ± {np.std(values):.4f} ({len(values)} runs)")
+        print(f"  {labels[key]} [{key}]: {np.mean(values):.4f} ± {np.std(values):.4f} ({count_noun(len(values), 'run')})")
     for config, error in result.failed:
         print(f"failed: {config.run_name()}: {error}", file=sys.stderr)
     return 1 if result.failed else 0

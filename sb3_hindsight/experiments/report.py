@@ -322,7 +322,7 @@ def _fmt(x: float, digits: int = 2) -> str:
     return "nan" if math.isnan(x) else f"{x:.{digits}f}"
 
 
-def _count(n: int, noun: str) -> str:
+def count_noun(n: int, noun: str) -> str:
     """``1 run``, ``2 runs``."""
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
@@ -413,7 +413,7 @@ def plot_learning_curves(
         batches, curves = s.curves()
         mean, low, high = bootstrap_band(curves, **bootstrap_kwargs)
         color = _color(index, len(settings))
-        ax.plot(batches, mean, color=color, label=f"{s.label} ({_count(len(s.runs), 'run')})")
+        ax.plot(batches, mean, color=color, label=f"{s.label} ({count_noun(len(s.runs), 'run')})")
         ax.fill_between(batches, low, high, color=color, alpha=0.25, linewidth=0)
     if optimum is not None:
         ax.axhline(optimum, color="0.4", linestyle="--", linewidth=1, label="optimum")
@@ -500,7 +500,7 @@ def write_report(log_folder: str | Path, out_dir: str | Path | None = None, **bo
     lines = [
         f"# Results: `{log_folder}`",
         "",
-        f"{_count(len(runs), 'run')}, {_count(len(settings), 'setting')}. Average performance of a run: the mean over "
+        f"{count_noun(len(runs), 'run')}, {count_noun(len(settings), 'setting')}. Average performance of a run: the mean over "
         "its evaluation points of the mean greedy return; cells give mean ± population std across runs of the best "
         "setting per algorithm (ranked by mean − std); bold: the best mean of a column.",
         "",
