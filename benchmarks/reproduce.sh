@@ -386,9 +386,9 @@ large_envs_reduced() {
     done
   done
   # FetchPush at batch size 2: the thesis's whole training budget (40000 batches, an evaluation every 400) fits a CPU,
-  # about 1.4 h per run on one core with 64 greedy episodes per evaluation instead of the thesis's 512.
+  # 1.3-1.8 h per run on one core with 64 greedy episodes per evaluation instead of the thesis's 512.
   for algo in hpg gcpg; do
-    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs "${RUNS_LARGE_FULL:-1}" \
+    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs "${RUNS_LARGE_FULL:-2}" \
       -f benchmarks/results/reduced/fetchpush-b40000 --eval-episodes 64
   done
 }

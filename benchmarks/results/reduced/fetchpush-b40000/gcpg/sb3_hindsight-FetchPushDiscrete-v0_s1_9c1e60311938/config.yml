@@ -1,0 +1,31 @@
+config:
+  algo: gcpg
+  env_id: sb3_hindsight/FetchPushDiscrete-v0
+  seed: 1
+  n_batches: 40000
+  eval_freq: 400
+  n_eval_episodes: 64
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot')
+    batch_size: 2
+    learning_rate: 5.0e-05
+    baseline: false
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: null
+  config_key: sb3_hindsight/FetchPushDiscrete-v0
+seed: 1
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: ecaed37e437aeda1c6ef41e45753e3348b5e3e60
+  dirty: false
+label: GCPG
+setting_hash: 0771d840d924
+run_hash: 9c1e60311938
