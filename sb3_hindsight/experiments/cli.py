@@ -207,9 +207,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         flush=True,
     )
     if args.dry_run:
-        to_train = [config for config in configs if not is_finished(run_dir_for(config, args.log_folder))]
-        for config in to_train:
-            print(f"to train: {run_dir_for(config, args.log_folder)}")
+        to_train = [path for path in (run_dir_for(config, args.log_folder) for config in configs) if not is_finished(path)]
+        for path in to_train:
+            print(f"to train: {path}")
         print(f"sweep: dry run, {len(configs) - len(to_train)} finished, {len(to_train)} to train", flush=True)
         return 0
     result = run_sweep(
