@@ -48,7 +48,12 @@ def constant_baseline_builder(value: float, build_model: Any = runner.build_mode
 
 
 def train_variants(
-    folder: Path, env_id: str, seeds: list[int], hyperparams: dict, variants: list[tuple[str, str, Any]]
+    folder: Path,
+    env_id: str,
+    seeds: list[int],
+    hyperparams: dict,
+    variants: list[tuple[str, str, Any]],
+    dry_run: str | None = None,
 ) -> None:
     """
     Train HPG with ``hyperparams`` on every seed for each ``(subfolder, label, build_model)`` variant, printing results.
@@ -58,7 +63,16 @@ def train_variants(
     :param seeds: run seeds
     :param hyperparams: the runs' hyperparameters
     :param variants: ``(subfolder, label, replacement for runner.build_model)``
+    :param dry_run: train nothing and list the runs that have not finished, under this script name
     """
+    if dry_run:
+        configs = [
+            (subfolder, resolve_run_config("hpg", env_id, seed=seed, hyperparams=hyperparams, label=label))
+            for subfolder, label, _ in variants
+            for seed in seeds
+        ]
+        runner.print_dry_run([runner.run_dir_for(config, folder / subfolder) for subfolder, config in configs], dry_run)
+        return
     for subfolder, label, build_model in variants:
         runner.build_model = build_model
         for seed in seeds:
@@ -75,12 +89,13 @@ def main() -> None:
     parser.add_argument("--values", type=float, nargs="+", default=[-0.015, 0.015])
     parser.add_argument("--seeds", type=int, nargs="+", default=list(range(3, 14)))
     parser.add_argument("--learning-rate", type=float, default=1e-3)
+    parser.add_argument("--dry-run", action="store_true", help="list the runs that are not finished and train nothing")
     args = parser.parse_args()
 
     hyperparams = parse_hyperparams(["baseline=True", FLOOR_POLICY, f"learning_rate={args.learning_rate}"])
     hyperparams["baseline_learning_rate"] = 0.0  # frozen: Adam at rate 0 leaves the constant unchanged
     variants = [(f"b{value:+g}", f"HPG+B-floor-b{value:+g}", constant_baseline_builder(value)) for value in args.values]
-    train_variants(args.folder, args.env, args.seeds, hyperparams, variants)
+    train_variants(args.folder, args.env, args.seeds, hyperparams, variants, "constant_baseline.py" if args.dry_run else None)
 
 
 if __name__ == "__main__":

@@ -71,6 +71,7 @@ from sb3_hindsight.evaluation import GreedyEvalCallback, eval_seed
 from sb3_hindsight.experiments.config import setting_hash
 from sb3_hindsight.experiments.metadata import run_metadata
 from sb3_hindsight.experiments.report import count_noun
+from sb3_hindsight.experiments.runner import is_finished, print_dry_run
 
 #: Algorithm folder name and report label.
 ALGO = "dqn_her"
@@ -330,7 +331,7 @@ def run_single(config: dict[str, Any], log_folder: str | Path, force: bool = Fal
     :return: ``(run folder, summary)``.
     """
     run_dir = run_dir_for(config, log_folder)
-    if (run_dir / "summary.json").is_file() and not force:
+    if is_finished(run_dir) and not force:
         return run_dir, json.loads((run_dir / "summary.json").read_text())
     run_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = run_dir.parent / f".tmp-{run_dir.name}-{os.getpid()}"
@@ -362,6 +363,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("-f", "--log-folder", default="benchmarks/results/dqn_her", help="results root")
     parser.add_argument("--threads", type=int, default=1, help="torch threads")
     parser.add_argument("--force", action="store_true", help="retrain finished runs")
+    parser.add_argument("--dry-run", action="store_true", help="list the runs that are not finished and train nothing")
     parser.add_argument("-v", "--verbose", type=int, default=0, help="1: print every evaluation")
     args = parser.parse_args(argv)
     if args.n_batches % args.eval_freq:
@@ -371,10 +373,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     import sb3_hindsight  # noqa: F401 - registers the env ids
 
+    configs = [make_config(args.env, seed, args.n_batches, args.eval_freq, args.n_eval_episodes) for seed in args.seeds]
+    if args.dry_run:
+        print_dry_run([run_dir_for(config, args.log_folder) for config in configs], "dqn_her.py")
+        return 0
     th.set_num_threads(args.threads)
     performances = []
-    for seed in args.seeds:
-        config = make_config(args.env, seed, args.n_batches, args.eval_freq, args.n_eval_episodes)
+    for seed, config in zip(args.seeds, configs):
         run_dir, summary = run_single(config, args.log_folder, force=args.force, verbose=args.verbose)
         performances.append(summary["average_performance"])
         print(

@@ -29,7 +29,7 @@ from sb3_hindsight import HAHC
 from sb3_hindsight.common import hindsight
 from sb3_hindsight.common.episode_buffer import HindsightData
 from sb3_hindsight.experiments.config import default_config_file, parse_hyperparams, resolve_run_config
-from sb3_hindsight.experiments.runner import run_single
+from sb3_hindsight.experiments.runner import print_dry_run, run_dir_for, run_single
 
 from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
 
@@ -84,9 +84,11 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     parser.add_argument("--critic-rates", type=float, nargs="+", default=[1e-4, 1e-5, 1e-6])
     parser.add_argument("--learning-rate", type=float, default=1e-4)
+    parser.add_argument("--dry-run", action="store_true", help="list the runs that are not finished and train nothing")
     args = parser.parse_args()
 
     sb3_hindsight.ALGOS[ALGO] = PrintedEq310HAHC  # the runner builds models from this registry
+    configs = []
     for critic_rate in args.critic_rates:
         for seed in args.seeds:
             hyperparams = parse_hyperparams(["critic=mc", FLOOR_POLICY, f"learning_rate={args.learning_rate}"])
@@ -99,9 +101,14 @@ def main() -> None:
                 hyperparams=hyperparams,
                 label="HAHC_MC-floor-as-printed",
             )
-            run_dir, summary, trained = run_single(config, args.folder)
-            note = "" if trained else " (finished before)"
-            print(f"critic {critic_rate:g} seed {seed}: {summary['average_performance']:.3f}{note} -> {run_dir}")
+            configs.append((critic_rate, config))
+    if args.dry_run:
+        print_dry_run([run_dir_for(config, args.folder) for _, config in configs], "eq310_as_printed.py")
+        return
+    for critic_rate, config in configs:
+        run_dir, summary, trained = run_single(config, args.folder)
+        note = "" if trained else " (finished before)"
+        print(f"critic {critic_rate:g} seed {config.seed}: {summary['average_performance']:.3f}{note} -> {run_dir}")
 
 
 if __name__ == "__main__":

@@ -61,11 +61,12 @@ def main() -> None:
     parser.add_argument("--modes", nargs="+", choices=["critic-state", "reseeded"], default=["critic-state", "reseeded"])
     parser.add_argument("--seeds", type=int, nargs="+", default=list(range(14, 26)))
     parser.add_argument("--learning-rate", type=float, default=1e-3)
+    parser.add_argument("--dry-run", action="store_true", help="list the runs that are not finished and train nothing")
     args = parser.parse_args()
 
     hyperparams = parse_hyperparams([FLOOR_POLICY, f"learning_rate={args.learning_rate}"])
     variants = [(mode, f"HPG-floor-{mode}", generator_state_builder(mode, args.learning_rate)) for mode in args.modes]
-    train_variants(args.folder, args.env, args.seeds, hyperparams, variants)
+    train_variants(args.folder, args.env, args.seeds, hyperparams, variants, "generator_state.py" if args.dry_run else None)
 
 
 if __name__ == "__main__":

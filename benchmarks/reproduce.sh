@@ -9,8 +9,8 @@
 #                large_envs_reduced
 #   reference:   dqn_her
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports),
-#   DRY_RUN=1 (train nothing: every sweep lists its runs that are not finished, "to train: <folder>"; the analysis
-#   scripts and the reports are skipped). On the committed results no run is listed.
+#   DRY_RUN=1 (train nothing: every sweep and analysis script lists its runs that are not finished, "to train:
+#   <folder>"; the reports are skipped). On the committed results no run is listed.
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
 # see benchmarks/results/RESULTS.md). Seeds: as many as CPU time allowed on a 2-core machine, marked in the
@@ -22,7 +22,7 @@ WORKERS=${WORKERS:-1}
 TORCH_INIT="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='default')\""
 sweep() { eval sb3-hindsight sweep --workers "$WORKERS" ${DRY_RUN:+--dry-run} "$@"; }
 # the analysis scripts train runs of their own, outside the sweeps
-script() { if [ -n "${DRY_RUN:-}" ]; then echo "dry run: skipped python $*"; else python "$@"; fi; }
+script() { python "$@" ${DRY_RUN:+--dry-run}; }
 
 bitflip8() {
   local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS:-20}
@@ -275,7 +275,8 @@ search_hpgb_policy_rate() {
 
 # The original HPG code's probability floor, log(pi + 1e-12) (policy_kwargs probability_floor; see RESULTS.md): the
 # estimators with a value network, searched again with it (their rates without it do not carry over). -floor labels.
-FLOOR_POLICY="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)\""
+FLOOR_POLICY="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',"
+FLOOR_POLICY+=" probability_floor=1e-12)\""
 search_floor() {
   local runs=${RUNS_SEARCH:-3}
   for target in ${FLOOR_SEARCH_ENVS:-sb3_hindsight/BitFlipping8-v0:bitflip8 sb3_hindsight/EmptyRoom-v0:emptyroom}; do

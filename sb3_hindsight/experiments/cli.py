@@ -191,7 +191,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from tqdm.auto import tqdm
 
     from sb3_hindsight.experiments.report import count_noun
-    from sb3_hindsight.experiments.runner import expand_sweep, is_finished, load_summary, run_dir_for, run_sweep
+    from sb3_hindsight.experiments.runner import expand_sweep, is_finished, load_summary, print_dry_run, run_dir_for, run_sweep
 
     _, allowed = _validated(args)
     if args.runs < 1:
@@ -207,10 +207,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         flush=True,
     )
     if args.dry_run:
-        to_train = [path for path in (run_dir_for(config, args.log_folder) for config in configs) if not is_finished(path)]
-        for path in to_train:
-            print(f"to train: {path}")
-        print(f"sweep: dry run, {len(configs) - len(to_train)} finished, {len(to_train)} to train", flush=True)
+        print_dry_run([run_dir_for(config, args.log_folder) for config in configs])
         return 0
     result = run_sweep(
         configs,
@@ -233,7 +230,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     labels: dict[str, str] = {}
     for config in configs:
         run_dir = run_dir_for(config, args.log_folder)
-        if run_dir.joinpath("summary.json").is_file():
+        if is_finished(run_dir):
             by_setting.setdefault(config.setting_hash(), []).append(load_summary(run_dir)["average_performance"])
             params = ", ".join(f"{k}={v}" for k, v in sorted(config.hyperparams.items()) if k in grid)
             labels[config.setting_hash()] = f"{config.display_label()} {params}".strip()

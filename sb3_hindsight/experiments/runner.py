@@ -63,6 +63,21 @@ def is_finished(run_dir: Path) -> bool:
     return (run_dir / "summary.json").is_file()
 
 
+def print_dry_run(run_dirs: Sequence[Path], name: str = "sweep") -> list[Path]:
+    """
+    Print ``to train: <folder>`` for each run that has not finished, then ``<name>: dry run, N finished, M to train``.
+
+    :param run_dirs: the folders of the runs a command would train
+    :param name: the command, for the last line
+    :return: the folders of the runs that have not finished
+    """
+    to_train = [run_dir for run_dir in run_dirs if not is_finished(run_dir)]
+    for run_dir in to_train:
+        print(f"to train: {run_dir}")
+    print(f"{name}: dry run, {len(run_dirs) - len(to_train)} finished, {len(to_train)} to train", flush=True)
+    return to_train
+
+
 def _resolve_policy(policy: str) -> Any:
     if "." not in policy:
         return policy
