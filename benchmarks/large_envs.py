@@ -87,7 +87,8 @@ are a small-scale comparison of HPG and GCPG, not the thesis's numbers; they tak
 batch size 2 and 12-20 at 16 on one core. FetchPush at batch size 2 is the one cell whose whole training budget fits
 a CPU: the same part also runs HPG and GCPG there for 40000 batches with an evaluation every 400, as the thesis,
 but 64 greedy episodes per evaluation instead of 512 (two runs each, 1.3-1.8 h per run on one core;
-``benchmarks/results/reduced/fetchpush-b40000/``)::
+``benchmarks/results/reduced/fetchpush-b40000/``), and HPG at both ends of R2, 1e-5 and 1e-4 (seed 0;
+``benchmarks/results/search/fetchpush-b40000/``)::
 
     WORKERS=2 bash benchmarks/reproduce.sh large_envs_reduced
 """

@@ -392,6 +392,9 @@ large_envs_reduced() {
     sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs "${RUNS_LARGE_FULL:-2}" \
       -f benchmarks/results/reduced/fetchpush-b40000 --eval-episodes 64
   done
+  # and HPG at both extremes of R2 (seed 0; the thesis's search picked an extreme for this cell, ours is its middle)
+  sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs 1 --grid learning_rate=1e-5,5e-5,1e-4 \
+    -f benchmarks/results/search/fetchpush-b40000 --eval-episodes 64
 }
 
 # Batch size 16, baselines: at the policy rate the search above selected (1e-3 for HPG and GCPG on both envs).
