@@ -329,8 +329,9 @@ search_bitflip16_floor() {
   #   --setting "ordinary 1e-6: learning_rate=1e-4 critic_learning_rate=1e-6 weighted_critic_targets=False" \
   #   --setting "weighted 1e-5: learning_rate=1e-4 critic_learning_rate=1e-5"
   # HAC's policy rate at the selected critic rates (the same rise and fall as HAHC_MC's at 5e-4), and HAC_B's critic
-  # rate beyond the edge of the grid above
-  for rates in mc:HAC_MC:1e-4:1e-5 td:HAC_B:1e-4:1e-4 td:HAC_B:5e-4:1e-3 td:HAC_B:1e-3:1e-4; do
+  # rate beyond the edge of the grid above and between its values (the rest of R1 from 1e-3 to 1e-5)
+  for rates in mc:HAC_MC:1e-4:1e-5 td:HAC_B:1e-4:1e-4 td:HAC_B:5e-4:1e-3 td:HAC_B:1e-3:1e-4 td:HAC_B:5e-4:5e-4 \
+    td:HAC_B:5e-4:5e-5; do
     IFS=: read -r critic label lr critic_lr <<< "$rates"
     sweep --algo hac --env $env --runs "$runs" -f $f --label $label-floor --hyperparams critic=$critic "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$critic_lr
