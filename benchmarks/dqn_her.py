@@ -63,6 +63,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 import yaml
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
@@ -368,10 +369,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.n_batches % args.eval_freq:
         parser.error("--eval-freq must divide --n-batches")
-
-    import torch as th
-
-    import sb3_hindsight  # noqa: F401 - registers the env ids
 
     configs = [make_config(args.env, seed, args.n_batches, args.eval_freq, args.n_eval_episodes) for seed in args.seeds]
     if args.dry_run:
