@@ -13,6 +13,7 @@ seed, package versions, git revision).
 
 from __future__ import annotations
 
+import copy
 import io
 import json
 import os
@@ -249,8 +250,44 @@ class GreedyEvalCallback(BaseCallback):
             metadata=np.asarray(json.dumps(self.metadata, sort_keys=True, default=str)),
         )
 
+    def get_state(self) -> dict[str, Any]:
+        """
+        :return: the evaluations so far and the evaluation env's state (``None`` when it has no ``get_state``),
+            for :meth:`set_state` in a run that continues this one
+        """
+        env = self.eval_env
+        return copy.deepcopy(
+            {
+                "timesteps": self.evaluations_timesteps,
+                "batches": self.evaluations_batches,
+                "results": self.evaluations_results,
+                "length": self.evaluations_length,
+                "successes": self.evaluations_successes,
+                "evaluated": self._evaluated,
+                "env": env.get_state() if isinstance(env, VecEnv) and hasattr(env, "get_state") else None,
+            }
+        )
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """
+        Continue from :meth:`get_state`'s evaluations (points already evaluated are not repeated).
+
+        :param state: the saved state; its env state is restored into ``eval_env``, which must be a VecEnv then
+        """
+        state = copy.deepcopy(state)
+        self.evaluations_timesteps = state["timesteps"]
+        self.evaluations_batches = state["batches"]
+        self.evaluations_results = state["results"]
+        self.evaluations_length = state["length"]
+        self.evaluations_successes = state["successes"]
+        self._evaluated = state["evaluated"]
+        if state["env"] is not None:
+            if not (isinstance(self.eval_env, VecEnv) and hasattr(self.eval_env, "set_state")):
+                raise ValueError("The saved evaluation env state needs an evaluation VecEnv with set_state.")
+            self.eval_env.set_state(state["env"])
+
     def _on_training_start(self) -> None:
-        self._maybe_evaluate(force=True)
+        self._maybe_evaluate(force=not self.evaluations_results)  # a resumed run evaluates on its schedule only
 
     def _on_rollout_start(self) -> None:
         self._maybe_evaluate()
@@ -312,6 +349,7 @@ class BatchProgressBarCallback(BaseCallback):
 
         self.pbar = tqdm(
             total=self.n_batches,
+            initial=min(int(getattr(self.model, "_n_updates", 0)), self.n_batches),  # a resumed run starts part-way
             desc=self.desc,
             unit="batch",
             dynamic_ncols=True,

@@ -7,7 +7,7 @@ import gymnasium as gym
 from sb3_hindsight.envs.bit_flipping import BitFlippingEnv
 from sb3_hindsight.envs.core import OBS_KEYS, GoalEnv
 from sb3_hindsight.envs.grid_world import EmptyRoomEnv, FourRoomsEnv, GridLayout, GridWorldEnv, get_layout
-from sb3_hindsight.envs.vec import BitFlippingVecEnv, GoalVecEnv, GridWorldVecEnv, make_goal_vec_env
+from sb3_hindsight.envs.vec import BitFlippingVecEnv, GoalVecEnv, GridWorldVecEnv, StatefulDummyVecEnv, make_goal_vec_env
 
 __all__ = [
     "OBS_KEYS",
@@ -20,6 +20,7 @@ __all__ = [
     "GridLayout",
     "GridWorldEnv",
     "GridWorldVecEnv",
+    "StatefulDummyVecEnv",
     "get_layout",
     "make_goal_vec_env",
     "register_envs",

@@ -10,8 +10,9 @@ both true).
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -94,6 +95,9 @@ class GoalEnv(gym.Env):
     """
 
     metadata: dict[str, Any] = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
+    #: attributes :meth:`get_state` leaves out: simulator handles (their state comes from
+    #: :meth:`_get_simulator_state`) and caches the env rebuilds when it needs them
+    _state_excluded_attributes: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, max_episode_steps: int, render_mode: str | None = None) -> None:
         if max_episode_steps < 1:
@@ -108,6 +112,33 @@ class GoalEnv(gym.Env):
     def horizon(self) -> int:
         """The horizon ``T`` in states (``max_episode_steps + 1``)."""
         return self.max_episode_steps + 1
+
+    # --- state, for exact resumption -----------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        """
+        A deep copy of everything that evolves (RNG, episode clock, goal, simulator state), so that a run can
+        stop mid-episode and continue exactly in a freshly built env.
+
+        :return: state for :meth:`set_state`.
+        """
+        attributes = {key: value for key, value in self.__dict__.items() if key not in self._state_excluded_attributes}
+        return {"attributes": copy.deepcopy(attributes), "simulator": self._get_simulator_state()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """
+        Restore a state from :meth:`get_state` (of an env of the same class and configuration).
+
+        :param state: the saved state.
+        """
+        self.__dict__.update(copy.deepcopy(state["attributes"]))
+        self._set_simulator_state(state["simulator"])
+
+    def _get_simulator_state(self) -> Any:
+        """The state of the simulators among :attr:`_state_excluded_attributes` (``None`` for pure-numpy envs)."""
+        return None
+
+    def _set_simulator_state(self, state: Any) -> None:
+        """Restore :meth:`_get_simulator_state`'s state."""
 
     # --- episode clock ------------------------------------------------------------------------------------
     def _start_episode(self) -> dict[str, Any]:

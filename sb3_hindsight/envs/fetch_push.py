@@ -17,9 +17,10 @@ sb3_hindsight[robotics]``); they are imported only when the env is built.
 from __future__ import annotations
 
 import contextlib
+import copy
 import io
 import re
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -85,6 +86,7 @@ class FetchPushDiscreteEnv(GoalEnv):
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
+    _state_excluded_attributes: ClassVar[tuple[str, ...]] = ("base_env",)
 
     def __init__(
         self,
@@ -130,6 +132,23 @@ class FetchPushDiscreteEnv(GoalEnv):
         }
         self._obs = obs
         return {key: obs[key].copy() for key in OBS_KEYS}
+
+    def _get_simulator_state(self) -> dict[str, Any]:
+        import mujoco
+
+        base = self.base_env
+        physics = np.empty(mujoco.mj_stateSize(base.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+        mujoco.mj_getState(base.model, base.data, physics, mujoco.mjtState.mjSTATE_INTEGRATION)
+        return {"physics": physics, "goal": base.goal.copy(), "np_random": copy.deepcopy(base.np_random)}
+
+    def _set_simulator_state(self, state: dict[str, Any]) -> None:
+        import mujoco
+
+        base = self.base_env
+        mujoco.mj_setState(base.model, base.data, state["physics"], mujoco.mjtState.mjSTATE_INTEGRATION)
+        mujoco.mj_forward(base.model, base.data)  # the positions the next action is computed from
+        base.goal = state["goal"].copy()
+        base.np_random = copy.deepcopy(state["np_random"])
 
     # --- gymnasium API -----------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):

@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import collections
 import math
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -274,6 +274,7 @@ class MsPacmanGoalEnv(GoalEnv):
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 60 / FRAME_SKIP}
+    _state_excluded_attributes: ClassVar[tuple[str, ...]] = ("ale", "_start")  # _start: the start-up, replayed on demand
 
     def __init__(self, max_episode_steps: int = 27, end_on_capture: bool = True, render_mode: str | None = None) -> None:
         super().__init__(max_episode_steps=max_episode_steps, render_mode=render_mode)
@@ -342,6 +343,12 @@ class MsPacmanGoalEnv(GoalEnv):
         if self._position != INITIAL_RAM_POSITION:
             raise RuntimeError(f"Unexpected start position {self._position} (another ROM?)")
         self._start = (self.ale.cloneState(), self._screens[self._latest].copy(), self._frames.copy())
+
+    def _get_simulator_state(self) -> Any:
+        return self.ale.cloneState(include_rng=True)
+
+    def _set_simulator_state(self, state: Any) -> None:
+        self.ale.restoreState(state)
 
     @property
     def player_ram_position(self) -> tuple[int, int]:

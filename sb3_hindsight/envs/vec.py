@@ -21,7 +21,7 @@ from gymnasium.envs.registration import load_env_creator
 from gymnasium.utils import seeding
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.monitor import Monitor
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
 from sb3_hindsight.envs.bit_flipping import BitFlippingEnv, render_bits_rgb
@@ -394,6 +394,47 @@ def numpy_vec_env_class(env_class: Any) -> type[GoalVecEnv] | None:
     return None
 
 
+class StatefulDummyVecEnv(DummyVecEnv):
+    """
+    SB3's ``DummyVecEnv`` plus :meth:`get_state` / :meth:`set_state`, for sub-envs that have them (the package's
+    FetchPush and Ms. Pac-man envs): a run can then stop between any two steps and continue exactly.
+    """
+
+    def get_state(self) -> dict[str, Any] | None:
+        """
+        A deep copy of everything that evolves: this VecEnv's buffers and seeds, each wrapper's attributes
+        (``Monitor``'s episode so far, ...) and each sub-env's :meth:`~sb3_hindsight.envs.core.GoalEnv.get_state`.
+
+        :return: state for :meth:`set_state`, or ``None`` when a sub-env has no ``get_state``.
+        """
+        if not all(hasattr(env.unwrapped, "get_state") for env in self.envs):
+            return None
+        sub_envs = []
+        for env in self.envs:
+            wrappers = []
+            while isinstance(env, gym.Wrapper):
+                wrappers.append(copy.deepcopy({key: value for key, value in vars(env).items() if key != "env"}))
+                env = env.env
+            sub_envs.append({"wrappers": wrappers, "env": env.get_state()})  # type: ignore[attr-defined]
+        own = copy.deepcopy({key: value for key, value in self.__dict__.items() if key != "envs"})
+        return {"vec_env": own, "sub_envs": sub_envs}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """
+        Restore a state from :meth:`get_state` (of a VecEnv of the same env and configuration).
+
+        :param state: the saved state.
+        """
+        if len(state["sub_envs"]) != self.num_envs:
+            raise ValueError(f"The saved env state has {len(state['sub_envs'])} sub-envs, this VecEnv has {self.num_envs}.")
+        for env, saved in zip(self.envs, state["sub_envs"]):
+            for attributes in saved["wrappers"]:
+                vars(env).update(copy.deepcopy(attributes))
+                env = env.env  # type: ignore[attr-defined]
+            env.set_state(saved["env"])  # type: ignore[attr-defined]
+        self.__dict__.update(copy.deepcopy(state["vec_env"]))
+
+
 def make_goal_vec_env(
     env_id: str | Callable[..., gym.Env],
     n_envs: int = 1,
@@ -403,8 +444,8 @@ def make_goal_vec_env(
     """
     Build a VecEnv: our numpy-batched VecEnv when ``env_id`` is one of ours (a registered id whose entry point
     is a bit-flipping / grid-world env class, or such a class itself), for any ``n_envs``; otherwise SB3's
-    ``make_vec_env`` (``DummyVecEnv`` of ``Monitor``-wrapped envs). Seeding is the same in both cases: sub-env
-    ``i`` is seeded ``seed + i`` at the first reset (a random base seed when ``seed`` is ``None``).
+    ``make_vec_env`` (a :class:`StatefulDummyVecEnv` of ``Monitor``-wrapped envs). Seeding is the same in both
+    cases: sub-env ``i`` is seeded ``seed + i`` at the first reset (a random base seed when ``seed`` is ``None``).
 
     :param env_id: a gymnasium id (e.g. ``"sb3_hindsight/FourRooms-v0"``) or an env class / callable.
     :param n_envs: number of sub-envs.
@@ -427,7 +468,7 @@ def make_goal_vec_env(
             kwargs = {**spec.kwargs, **env_kwargs}
     vec_class = numpy_vec_env_class(env_class)
     if vec_class is None:
-        return make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs)
+        return make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs, vec_env_cls=StatefulDummyVecEnv)
     vec_env = vec_class(n_envs, env_class, **kwargs)
     vec_env.seed(seed)
     if seed is not None:

@@ -30,6 +30,7 @@ from sb3_hindsight.experiments.config import (
     parse_hyperparams,
     resolve_run_config,
 )
+from sb3_hindsight.experiments.runner import DEFAULT_CHECKPOINT_INTERVAL_S
 
 PROG = "sb3-hindsight"
 
@@ -62,6 +63,13 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-tb", "--tensorboard-log", default="", help="TensorBoard log folder (default: none)")
     parser.add_argument("--device", default="cpu", help="torch device (default: cpu)")
     parser.add_argument("--num-threads", type=int, default=1, help="torch threads per run (default 1; <= 0: torch's default)")
+    parser.add_argument(
+        "--checkpoint-minutes",
+        type=float,
+        default=DEFAULT_CHECKPOINT_INTERVAL_S / 60,
+        help="minutes between checkpoints of a run in progress, from which an unfinished run continues exactly "
+        "(default 10; 0: none)",
+    )
     parser.add_argument("--label", default=None, help="name of the algorithm in reports (default: e.g. HPG, HPG+B, HAC_MC)")
     parser.add_argument("--gym-packages", nargs="+", default=[], help="extra modules to import to register environments")
     parser.add_argument("--verbose", type=int, default=0, help="SB3 verbosity (1 prints logs and every evaluation)")
@@ -164,6 +172,12 @@ def _summary_line(run_dir: Path, summary: dict[str, Any], trained: bool = True) 
     )
 
 
+def _checkpoint_interval_s(args: argparse.Namespace) -> float | None:
+    if args.checkpoint_minutes < 0:
+        raise ConfigError(f"--checkpoint-minutes must be 0 (no checkpoints) or positive, got {args.checkpoint_minutes}.")
+    return args.checkpoint_minutes * 60 if args.checkpoint_minutes > 0 else None
+
+
 def cmd_train(args: argparse.Namespace) -> int:
     """:param args: parsed ``train`` arguments
     :return: exit code"""
@@ -179,6 +193,7 @@ def cmd_train(args: argparse.Namespace) -> int:
         verbose=args.verbose,
         num_threads=args.num_threads,
         force=args.force,
+        checkpoint_interval_s=_checkpoint_interval_s(args),
     )
     print(_summary_line(run_dir, summary, trained))
     return 0
@@ -219,6 +234,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         progress=args.progress,
         verbose=args.verbose,
         num_threads=args.num_threads,
+        checkpoint_interval_s=_checkpoint_interval_s(args),
         on_result=lambda run_dir, summary: tqdm.write(_summary_line(run_dir, summary), file=sys.stdout),
     )
     print(

@@ -5,8 +5,10 @@ A run lives in ``<log folder>/<algo>/<env slug>_s<seed>_<run hash>/`` (rl-zoo's 
 rl-zoo's ``all_plots`` finds ``evaluations.npz``), where the run hash covers the full resolved config plus seed:
 results of different configs never share a folder. A run folder holds ``model.zip``, ``config.yml``
 (resolved config and provenance), ``evaluations.npz`` and ``summary.json``. It is written in a hidden temporary
-folder next to it and renamed into place when the run has finished, so a folder that exists is complete and an
-interrupted sweep loses only the runs that were in flight. Workers (local processes or Ray tasks) send the
+folder next to it and renamed into place when the run has finished, so a folder that exists is complete. A run in
+progress writes a checkpoint beside its folder every ten minutes (:mod:`sb3_hindsight.experiments.checkpoint`), and
+the next sweep continues it from there exactly, so an interrupted sweep loses at most the last minutes of each run
+that was in flight. Workers (local processes or Ray tasks) send the
 files of a finished run back to the driver, which stores them: Ray nodes need no shared file system.
 """
 
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import io
 import json
 import multiprocessing
 import os
@@ -39,6 +42,8 @@ from sb3_hindsight.experiments.metadata import run_metadata
 RUN_FILES = ("model.zip", "config.yml", "evaluations.npz", "summary.json")
 #: ``learn``'s timestep budget; training stops after ``n_batches`` batches long before.
 UNBOUNDED_TIMESTEPS = 2**62
+#: Seconds between two checkpoints of a run in progress (shorter runs write none).
+DEFAULT_CHECKPOINT_INTERVAL_S = 600.0
 
 
 def get_algos() -> dict[str, type]:
@@ -53,6 +58,14 @@ def run_dir_for(config: RunConfig, log_folder: str | Path) -> Path:
     :return: the run's folder ``<log_folder>/<algo>/<env slug>_s<seed>_<run hash>``
     """
     return Path(log_folder) / config.algo / config.run_name()
+
+
+def checkpoint_path_for(run_dir: Path) -> Path:
+    """
+    :param run_dir: a run folder
+    :return: the file of the run's checkpoint while it is in progress (hidden, beside the folder)
+    """
+    return run_dir.parent / f".checkpoint-{run_dir.name}.pkl.gz"
 
 
 def is_finished(run_dir: Path) -> bool:
@@ -137,9 +150,12 @@ def train_into(
     progress_position: int = 0,
     verbose: int = 0,
     num_threads: int = 1,
+    checkpoint_path: Path | None = None,
+    checkpoint_interval_s: float | None = DEFAULT_CHECKPOINT_INTERVAL_S,
 ) -> dict[str, Any]:
     """
-    Train one run and write its files into ``out_dir``.
+    Train one run and write its files into ``out_dir``; continue from ``checkpoint_path`` when it holds a
+    checkpoint of this run.
 
     :param config: the run's config
     :param out_dir: an existing folder
@@ -148,6 +164,8 @@ def train_into(
     :param progress_position: line of that bar (1 below a sweep's bar)
     :param verbose: SB3 verbosity (1 also prints every evaluation)
     :param num_threads: torch threads (``<= 0``: leave torch's default)
+    :param checkpoint_path: the run's checkpoint file (:func:`checkpoint_path_for`); ``None``: no checkpoints
+    :param checkpoint_interval_s: seconds between checkpoints (``None``: write none, but still continue from one)
     :return: the run summary (also written as ``summary.json``)
     """
     import torch as th
@@ -155,6 +173,7 @@ def train_into(
 
     from sb3_hindsight.envs import make_goal_vec_env
     from sb3_hindsight.evaluation import BatchProgressBarCallback, GreedyEvalCallback, StopTrainingAfterNBatches, eval_seed
+    from sb3_hindsight.experiments.checkpoint import RunCheckpointCallback, read_checkpoint
 
     if num_threads > 0:
         th.set_num_threads(num_threads)
@@ -165,7 +184,6 @@ def train_into(
     eval_env = make_goal_vec_env(
         config.env_id, n_envs=config.n_eval_episodes, seed=eval_seed(config.seed), env_kwargs=config.env_kwargs
     )
-    model = build_model(config, env, tensorboard_log=tb_root, verbose=verbose)
     evaluation = GreedyEvalCallback(
         eval_env,
         eval_freq=config.eval_freq,
@@ -174,7 +192,31 @@ def train_into(
         metadata=meta,
         verbose=verbose,
     )
+    checkpoint = read_checkpoint(checkpoint_path, config.run_hash()) if checkpoint_path is not None else None
+    if checkpoint is None:
+        model = build_model(config, env, tensorboard_log=tb_root, verbose=verbose)
+        previous_wall, resumed_at = 0.0, []
+    else:
+        model = get_algos()[config.algo].load(
+            io.BytesIO(checkpoint["model"]), env=env, device=config.device, tensorboard_log=tb_root, verbose=verbose
+        )
+        evaluation.set_state(checkpoint["evaluation"])
+        previous_wall, resumed_at = checkpoint["wall_time_s"], [*checkpoint["resumed_at"], checkpoint["n_updates"]]
+        if verbose >= 1:
+            print(f"{config.run_name()}: continuing from its checkpoint at batch {checkpoint['n_updates']}")
     callbacks = [evaluation, StopTrainingAfterNBatches(config.n_batches)]
+    if checkpoint_path is not None and checkpoint_interval_s is not None:
+        callbacks.append(
+            RunCheckpointCallback(
+                checkpoint_path,
+                evaluation,
+                config.run_hash(),
+                config.n_batches,
+                checkpoint_interval_s,
+                wall_time_s=previous_wall,
+                resumed_at=resumed_at,
+            )
+        )
     if progress:
 
         def postfix() -> str:
@@ -186,9 +228,12 @@ def train_into(
         callbacks.append(BatchProgressBarCallback(config.n_batches, desc=desc, postfix=postfix, position=progress_position))
     start = time.time()
     model.learn(
-        total_timesteps=UNBOUNDED_TIMESTEPS, callback=CallbackList(callbacks), tb_log_name=f"{config.algo}_{config.run_name()}"
+        total_timesteps=UNBOUNDED_TIMESTEPS,
+        callback=CallbackList(callbacks),
+        tb_log_name=f"{config.algo}_{config.run_name()}",
+        reset_num_timesteps=checkpoint is None,
     )
-    wall = time.time() - start
+    wall = previous_wall + time.time() - start
     n_updates = int(getattr(model, "_n_updates", 0))
     if n_updates != config.n_batches:
         raise RuntimeError(f"training stopped after {n_updates} of {config.n_batches} batches.")
@@ -209,6 +254,7 @@ def train_into(
         "n_batches": n_updates,
         "num_timesteps": int(model.num_timesteps),
         "wall_time_s": wall,
+        "resumed_at_batches": resumed_at,
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
     _write_text_atomic(out_dir / "summary.json", json.dumps(summary, indent=2, sort_keys=True, default=str))
@@ -224,7 +270,12 @@ def collect_files(folder: Path) -> dict[str, bytes]:
 
 
 def execute_run(
-    config: dict[str, Any], tensorboard_log: str | None = None, verbose: int = 0, num_threads: int = 1
+    config: dict[str, Any],
+    tensorboard_log: str | None = None,
+    verbose: int = 0,
+    num_threads: int = 1,
+    checkpoint_path: str | None = None,
+    checkpoint_interval_s: float | None = DEFAULT_CHECKPOINT_INTERVAL_S,
 ) -> dict[str, Any]:
     """
     Worker entry point (process pool or Ray task): train one run in a temporary folder and return its files.
@@ -233,11 +284,22 @@ def execute_run(
     :param tensorboard_log: TensorBoard root on the worker
     :param verbose: SB3 verbosity
     :param num_threads: torch threads
+    :param checkpoint_path: the run's checkpoint file on the worker's file system (a Ray node without the driver's
+        file system keeps its own; a run continues from a checkpoint only on a node that has it)
+    :param checkpoint_interval_s: seconds between checkpoints (``None``: none)
     :return: ``{"summary": ..., "files": {relative path: bytes}}``
     """
     run_config = RunConfig.from_dict(config)
     with tempfile.TemporaryDirectory(prefix="sb3h-run-") as tmp:
-        summary = train_into(run_config, tmp, tensorboard_log=tensorboard_log, verbose=verbose, num_threads=num_threads)
+        summary = train_into(
+            run_config,
+            tmp,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            num_threads=num_threads,
+            checkpoint_path=Path(checkpoint_path) if checkpoint_path is not None else None,
+            checkpoint_interval_s=checkpoint_interval_s,
+        )
         return {"summary": summary, "files": collect_files(Path(tmp))}
 
 
@@ -322,6 +384,7 @@ def run_single(
     verbose: int = 0,
     num_threads: int = 1,
     force: bool = False,
+    checkpoint_interval_s: float | None = DEFAULT_CHECKPOINT_INTERVAL_S,
 ) -> tuple[Path, dict[str, Any], bool]:
     """
     Train one run in this process and store it (skipped when it already finished, unless ``force``).
@@ -333,7 +396,9 @@ def run_single(
     :param progress_position: line of that bar
     :param verbose: SB3 verbosity
     :param num_threads: torch threads
-    :param force: retrain and replace a finished run
+    :param force: retrain and replace a finished run (from the start, not from a checkpoint)
+    :param checkpoint_interval_s: seconds between checkpoints of the run (``None``: none); it continues from its
+        checkpoint either way
     :return: ``(run folder, summary, whether it was trained now)``
     """
     run_dir = run_dir_for(config, log_folder)
@@ -341,6 +406,9 @@ def run_single(
         return run_dir, load_summary(run_dir), False
     run_dir.parent.mkdir(parents=True, exist_ok=True)
     clean_stale_temporaries(log_folder)
+    checkpoint = checkpoint_path_for(run_dir)
+    if force:
+        checkpoint.unlink(missing_ok=True)
     tmp = _temp_sibling(run_dir)
     tmp.mkdir()
     try:
@@ -352,12 +420,15 @@ def run_single(
             progress_position=progress_position,
             verbose=verbose,
             num_threads=num_threads,
+            checkpoint_path=checkpoint,
+            checkpoint_interval_s=checkpoint_interval_s,
         )
         if run_dir.exists():
             old = _temp_sibling(run_dir, "old")
             os.rename(run_dir, old)
             shutil.rmtree(old, ignore_errors=True)
         os.rename(tmp, run_dir)
+        checkpoint.unlink(missing_ok=True)
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
@@ -422,6 +493,7 @@ def run_sweep(
     verbose: int = 0,
     num_threads: int = 1,
     on_result: Callable[[Path, dict[str, Any]], None] | None = None,
+    checkpoint_interval_s: float | None = DEFAULT_CHECKPOINT_INTERVAL_S,
 ) -> SweepResult:
     """
     Run every config not finished yet, in parallel, storing each run as soon as it finishes.
@@ -436,6 +508,8 @@ def run_sweep(
     :param verbose: SB3 verbosity
     :param num_threads: torch threads per run
     :param on_result: called with ``(run folder, summary)`` after each run is stored
+    :param checkpoint_interval_s: seconds between checkpoints of each run (``None``: none); unfinished runs continue
+        from their checkpoints either way
     :return: what was trained, skipped and failed
     """
     result = SweepResult()
@@ -459,17 +533,23 @@ def run_sweep(
             bar.write(f"run {config.run_name()} ({config.display_label()}) failed: {text}")
         else:
             store_run(outcome["files"], run_dir)
+            checkpoint_path_for(run_dir).unlink(missing_ok=True)
             result.finished.append((run_dir, outcome["summary"]))
             bar.set_postfix_str(f"last {outcome['summary']['average_performance']:.3f}", refresh=False)
             if on_result is not None:
                 on_result(run_dir, outcome["summary"])
         bar.update(1)
 
+    def worker_args(config: RunConfig, run_dir: Path) -> tuple[Any, ...]:
+        """The arguments of :func:`execute_run` for one run."""
+        checkpoint = str(checkpoint_path_for(run_dir).resolve())
+        return config.to_dict(), tensorboard_log, verbose, num_threads, checkpoint, checkpoint_interval_s
+
     try:
         if not todo:
             pass
         elif backend == "ray":
-            _run_ray(todo, record, workers if address is None else None, address, tensorboard_log, verbose, num_threads)
+            _run_ray(todo, record, workers if address is None else None, address, verbose, worker_args)
         elif backend == "process" and workers == 1:
             for config, run_dir in todo:
                 try:
@@ -481,6 +561,7 @@ def run_sweep(
                         progress_position=1,
                         verbose=verbose,
                         num_threads=num_threads,
+                        checkpoint_interval_s=checkpoint_interval_s,
                     )
                 except Exception as error:  # noqa: BLE001 - one failed run must not stop the sweep
                     record(config, run_dir, error)
@@ -491,7 +572,7 @@ def run_sweep(
                     on_result(run_dir, summary)
                 bar.update(1)
         elif backend == "process":
-            _run_pool(todo, record, workers, tensorboard_log, verbose, num_threads)
+            _run_pool(todo, record, workers, worker_args)
         else:
             raise ValueError(f"unknown backend {backend!r} (use 'process' or 'ray').")
     finally:
@@ -503,15 +584,12 @@ def _run_pool(
     todo: list[tuple[RunConfig, Path]],
     record: Callable[[RunConfig, Path, Any], None],
     workers: int,
-    tensorboard_log: str | None,
-    verbose: int,
-    num_threads: int,
+    worker_args: Callable[[RunConfig, Path], tuple[Any, ...]],
 ) -> None:
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=context) as pool:
         futures: dict[Future, tuple[RunConfig, Path]] = {
-            pool.submit(execute_run, config.to_dict(), tensorboard_log, verbose, num_threads): (config, run_dir)
-            for config, run_dir in todo
+            pool.submit(execute_run, *worker_args(config, run_dir)): (config, run_dir) for config, run_dir in todo
         }
         try:
             pending = set(futures)
@@ -552,15 +630,12 @@ def _run_ray(
     record: Callable[[RunConfig, Path, Any], None],
     workers: int | None,
     address: str | None,
-    tensorboard_log: str | None,
     verbose: int,
-    num_threads: int,
+    worker_args: Callable[[RunConfig, Path], tuple[Any, ...]],
 ) -> None:
     with _ray_session(address, workers, verbose) as ray:
         task = ray.remote(num_cpus=1, max_retries=0)(execute_run)
-        refs = {
-            task.remote(config.to_dict(), tensorboard_log, verbose, num_threads): (config, run_dir) for config, run_dir in todo
-        }
+        refs = {task.remote(*worker_args(config, run_dir)): (config, run_dir) for config, run_dir in todo}
         try:
             while refs:
                 done, _ = ray.wait(list(refs), num_returns=1)
