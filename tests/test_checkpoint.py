@@ -4,6 +4,7 @@ env the package ships (numpy VecEnv, MuJoCo, ALE), in process and through a kill
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -31,11 +32,20 @@ class Interrupted(Exception):
     """Stands for the process being killed right after a checkpoint was written."""
 
 
+def tensors(tree: object, prefix: str = "") -> dict[str, np.ndarray]:
+    """Every tensor in nested state dicts (the networks' and the optimizers' moments), by its path."""
+    if th.is_tensor(tree):
+        return {prefix: tree.numpy()}
+    if isinstance(tree, dict):
+        return {path: value for key, child in tree.items() for path, value in tensors(child, f"{prefix}.{key}").items()}
+    return {}
+
+
 def parameters(run_dir: Path) -> dict[str, np.ndarray]:
     from stable_baselines3.common.save_util import load_from_zip_file
 
     _, params, _ = load_from_zip_file(run_dir / "model.zip")
-    return {f"{key}.{name}": value.numpy() for key, state in params.items() for name, value in state.items() if th.is_tensor(value)}
+    return tensors(params)
 
 
 def assert_same_run(reference: Path, resumed: Path) -> None:
@@ -108,16 +118,17 @@ def test_a_checkpoint_of_another_run_or_a_damaged_one_is_not_used(tmp_path):
     assert checkpoint_module.read_checkpoint(checkpoint, "another-run")["n_updates"] == 0
 
 
-def sweep_command(log_folder: Path, checkpoint_minutes: str) -> list[str]:
+def sweep_command(log_folder: Path, checkpoint_minutes: str, workers: str = "1") -> list[str]:
     return [
         sys.executable, "-m", "sb3_hindsight", "sweep", "--algo", "hpg", "--env", "sb3_hindsight/BitFlipping8-v0",
-        "--runs", "1", "--n-batches", "300", "--eval-freq", "20", "--eval-episodes", "4", "--workers", "1",
+        "--runs", "1", "--n-batches", "300", "--eval-freq", "20", "--eval-episodes", "4", "--workers", workers,
         "--hyperparams", "policy_kwargs=dict(net_arch=[16])", "-f", str(log_folder),
         "--checkpoint-minutes", checkpoint_minutes,
     ]  # fmt: skip
 
 
-def test_killed_sweep_continues_its_run_from_the_checkpoint(tmp_path):
+@pytest.mark.parametrize("workers", ["1", "2"])  # in the sweep's process, and in a process pool's worker
+def test_killed_sweep_continues_its_run_from_the_checkpoint(workers, tmp_path):
     reference, killed = tmp_path / "reference", tmp_path / "killed"
     subprocess.run(sweep_command(reference, "0"), check=True, capture_output=True, env=SUBPROCESS_ENV, timeout=300)
     config = resolve_run_config(
@@ -127,8 +138,10 @@ def test_killed_sweep_continues_its_run_from_the_checkpoint(tmp_path):
     run_dir = run_dir_for(config, killed)
     assert run_dir_for(config, reference).is_dir() and not checkpoint_path_for(run_dir_for(config, reference)).exists()
     checkpoint = checkpoint_path_for(run_dir)
-    command = sweep_command(killed, "0.0005")  # a checkpoint every 30 ms
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=SUBPROCESS_ENV, start_new_session=True)
+    command = sweep_command(killed, "0.0005", workers)  # a checkpoint every 30 ms
+    process = subprocess.Popen(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=SUBPROCESS_ENV, start_new_session=True
+    )
     try:
         deadline = time.time() + 120
         while time.time() < deadline and not checkpoint.is_file():
@@ -142,8 +155,6 @@ def test_killed_sweep_continues_its_run_from_the_checkpoint(tmp_path):
     out = subprocess.run(command, check=True, capture_output=True, text=True, env=SUBPROCESS_ENV, timeout=300)
     assert "1 run trained, 0 skipped" in out.stdout
     assert not checkpoint.exists()  # removed once the run was stored
-    import json
-
     resumed_at = json.loads((run_dir / "summary.json").read_text())["resumed_at_batches"]
     assert len(resumed_at) == 1 and 0 < resumed_at[0] < 300
     assert_same_run(run_dir_for(config, reference), run_dir)
