@@ -35,8 +35,9 @@ Full thesis-budget runs (Table 4.2) on a GPU machine
 ----------------------------------------------------
 
 The shipped entries hold the definitive budgets (40000 batches / evaluation every 400 at batch size 2, 12500 /
-125 at batch size 16; 240 or 512 evaluation episodes). Every command is resumable (rerun it after an
-interruption). ``--workers`` runs in parallel share the GPU; the environments step on the CPU cores, and a
+125 at batch size 16; 240 or 512 evaluation episodes). Every command is resumable: rerun it after an
+interruption, and each unfinished run continues exactly from its last checkpoint (written every 10 minutes,
+``--checkpoint-minutes``). ``--workers`` runs in parallel share the GPU; the environments step on the CPU cores, and a
 Ms. Pac-man run holds 240 emulators for its evaluations (see ``eval_rss_per_env_mib`` in the JSON), so keep
 ``--workers`` within the cores and the memory.
 

@@ -153,7 +153,7 @@ def test_killed_sweep_continues_its_run_from_the_checkpoint(workers, tmp_path):
         process.wait(timeout=30)
     assert checkpoint.is_file() and not run_dir.exists(), "the kill should land mid-run"
     out = subprocess.run(command, check=True, capture_output=True, text=True, env=SUBPROCESS_ENV, timeout=300)
-    assert "1 run trained, 0 skipped" in out.stdout
+    assert "1 run trained, 0 skipped" in out.stdout and "(continued from its checkpoint at batch " in out.stdout
     assert not checkpoint.exists()  # removed once the run was stored
     resumed_at = json.loads((run_dir / "summary.json").read_text())["resumed_at_batches"]
     assert len(resumed_at) == 1 and 0 < resumed_at[0] < 300

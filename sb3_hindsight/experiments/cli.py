@@ -165,6 +165,8 @@ def _resolve(args: argparse.Namespace, seed: int, overrides: dict[str, Any], all
 def _summary_line(run_dir: Path, summary: dict[str, Any], trained: bool = True) -> str:
     config = summary["config"]
     status = "" if trained else " (already finished; --force retrains)"
+    if trained and summary.get("resumed_at_batches"):
+        status = f" (continued from its checkpoint at batch {', '.join(map(str, summary['resumed_at_batches']))})"
     return (
         f"{summary.get('label', config['algo'])} {config['env_id']} seed={config['seed']}: average performance "
         f"{summary['average_performance']:.4f} over {summary['n_evaluations']} evaluations (final "
