@@ -8,8 +8,8 @@ results of different configs never share a folder. A run folder holds ``model.zi
 folder next to it and renamed into place when the run has finished, so a folder that exists is complete. A run in
 progress writes a checkpoint beside its folder every ten minutes (:mod:`sb3_hindsight.experiments.checkpoint`), and
 the next sweep continues it from there exactly, so an interrupted sweep loses at most the last minutes of each run
-that was in flight. Workers (local processes or Ray tasks) send the
-files of a finished run back to the driver, which stores them: Ray nodes need no shared file system.
+that was in flight. Workers (local processes or Ray tasks) send the files of a finished run back to the driver,
+which stores them: Ray nodes need no shared file system.
 """
 
 from __future__ import annotations
