@@ -20,7 +20,13 @@ from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.evaluation import load_evaluations
 from sb3_hindsight.experiments import checkpoint as checkpoint_module
 from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
-from sb3_hindsight.experiments.runner import checkpoint_path_for, run_dir_for, train_into
+from sb3_hindsight.experiments.runner import (
+    checkpoint_path_for,
+    clean_stale_temporaries,
+    run_dir_for,
+    temp_sibling,
+    train_into,
+)
 
 th.set_num_threads(1)
 SUBPROCESS_ENV = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "PYTHONUNBUFFERED": "1"}
@@ -118,6 +124,22 @@ def test_a_checkpoint_of_another_run_or_a_damaged_one_is_not_used(tmp_path):
     assert checkpoint_module.read_checkpoint(checkpoint, "another-run")["n_updates"] == 0
 
 
+def test_a_checkpoint_left_half_written_by_a_dead_process_is_cleaned_up(tmp_path, monkeypatch):
+    checkpoint = tmp_path / "hpg" / ".checkpoint-run.pkl.gz"
+    checkpoint.parent.mkdir()
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    monkeypatch.setattr(os, "getpid", lambda: dead.pid)
+    half_written = temp_sibling(checkpoint)
+    monkeypatch.undo()
+    half_written.write_bytes(b"half")
+    ours = temp_sibling(checkpoint)  # this process is alive: its file is being written
+    ours.write_bytes(b"in progress")
+    checkpoint.write_bytes(b"complete")
+    assert clean_stale_temporaries(tmp_path) == [half_written]
+    assert sorted(p.name for p in checkpoint.parent.iterdir()) == sorted([checkpoint.name, ours.name])
+
+
 def sweep_command(log_folder: Path, checkpoint_minutes: str, workers: str = "1") -> list[str]:
     return [
         sys.executable, "-m", "sb3_hindsight", "sweep", "--algo", "hpg", "--env", "sb3_hindsight/BitFlipping8-v0",
@@ -155,6 +177,7 @@ def test_killed_sweep_continues_its_run_from_the_checkpoint(workers, tmp_path):
     out = subprocess.run(command, check=True, capture_output=True, text=True, env=SUBPROCESS_ENV, timeout=300)
     assert "1 run trained, 0 skipped" in out.stdout and "(continued from its checkpoint at batch " in out.stdout
     assert not checkpoint.exists()  # removed once the run was stored
+    assert not any(p.name.startswith(".") for p in run_dir.parent.iterdir())
     resumed_at = json.loads((run_dir / "summary.json").read_text())["resumed_at_batches"]
     assert len(resumed_at) == 1 and 0 < resumed_at[0] < 300
     assert_same_run(run_dir_for(config, reference), run_dir)

@@ -326,7 +326,8 @@ class GoalConditionedPolicy(BasePolicy):
         """Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged)."""
         if self._float_boxes_only:
             return obs  # type: ignore[return-value]
-        return preprocess_obs(obs, self.observation_space, normalize_images=self.normalize_images)  # type: ignore[return-value]
+        preprocessed = preprocess_obs(obs, self.observation_space, normalize_images=self.normalize_images)
+        return preprocessed  # type: ignore[return-value]
 
     def logits(self, obs: PyTorchObs) -> th.Tensor:
         """Action logits of raw (unprocessed) observations with a leading batch dimension."""

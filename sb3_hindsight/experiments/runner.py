@@ -312,7 +312,7 @@ def store_run(files: dict[str, bytes], run_dir: Path) -> bool:
     :return: ``False`` when ``run_dir`` already held a finished run (kept; the new files are dropped)
     """
     run_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = _temp_sibling(run_dir)
+    tmp = temp_sibling(run_dir)
     tmp.mkdir()
     try:
         for rel, data in files.items():
@@ -333,9 +333,14 @@ def store_run(files: dict[str, bytes], run_dir: Path) -> bool:
             shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _temp_sibling(run_dir: Path, kind: str = "tmp") -> Path:
-    """A hidden sibling folder name that records which process owns it: ``.<kind>-<run>-<host>-<pid>-<random>``."""
-    return run_dir.parent / f".{kind}-{run_dir.name}-{socket.gethostname()}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+def temp_sibling(path: Path, kind: str = "tmp") -> Path:
+    """
+    :param path: a run folder or a checkpoint file
+    :param kind: ``"tmp"`` (being written) or ``"old"`` (being replaced)
+    :return: a hidden sibling name that records which process owns it, ``.<kind>-<name>-<host>-<pid>-<random>``
+        (:func:`clean_stale_temporaries` removes it once that process has died)
+    """
+    return path.parent / f".{kind}-{path.name}-{socket.gethostname()}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
 
 
 def _pid_alive(pid: int) -> bool:
@@ -350,10 +355,11 @@ def _pid_alive(pid: int) -> bool:
 
 def clean_stale_temporaries(log_folder: str | Path) -> list[Path]:
     """
-    Remove the hidden temporary folders of runs whose process died (e.g. a killed sweep) on this host.
+    Remove the hidden temporary folders (and checkpoint files) of runs whose process died (e.g. a killed sweep) on
+    this host.
 
     :param log_folder: results root
-    :return: the folders removed
+    :return: the folders and files removed
     """
     removed = []
     host = socket.gethostname()
@@ -361,7 +367,10 @@ def clean_stale_temporaries(log_folder: str | Path) -> list[Path]:
         parts = tmp.name.rsplit("-", 2)
         if len(parts) != 3 or not parts[0].endswith(f"-{host}") or not parts[1].isdigit() or _pid_alive(int(parts[1])):
             continue
-        shutil.rmtree(tmp, ignore_errors=True)
+        if tmp.is_dir():
+            shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            tmp.unlink(missing_ok=True)
         removed.append(tmp)
     return removed
 
@@ -409,7 +418,7 @@ def run_single(
     checkpoint = checkpoint_path_for(run_dir)
     if force:
         checkpoint.unlink(missing_ok=True)
-    tmp = _temp_sibling(run_dir)
+    tmp = temp_sibling(run_dir)
     tmp.mkdir()
     try:
         summary = train_into(
@@ -424,7 +433,7 @@ def run_single(
             checkpoint_interval_s=checkpoint_interval_s,
         )
         if run_dir.exists():
-            old = _temp_sibling(run_dir, "old")
+            old = temp_sibling(run_dir, "old")
             os.rename(run_dir, old)
             shutil.rmtree(old, ignore_errors=True)
         os.rename(tmp, run_dir)
