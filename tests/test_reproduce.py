@@ -37,7 +37,7 @@ def test_every_committed_sweep_finds_its_runs():
 @pytest.mark.parametrize(
     "argv",
     [
-        ["dqn_her.py", "--env", "sb3_hindsight/BitFlipping8-v0", "--seeds", "0", "1", "--n-batches", "20"] + ["--eval-freq", "10"],
+        ["dqn_her.py", "--env", "sb3_hindsight/BitFlipping8-v0", "--seeds", "0", "1", "--n-batches", "20", "--eval-freq=10"],
         ["constant_baseline.py", "--values", "0", "0.01", "--seeds", "3"],
         ["generator_state.py", "--seeds", "14"],
         ["eq310_as_printed.py", "--seeds", "0", "--critic-rates", "1e-5", "1e-6"],
