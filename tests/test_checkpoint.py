@@ -4,8 +4,10 @@ env the package ships (numpy VecEnv, MuJoCo, ALE), in process and through a kill
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -122,6 +124,17 @@ def test_a_checkpoint_of_another_run_or_a_damaged_one_is_not_used(tmp_path):
     with pytest.warns(UserWarning, match="another format or run"):
         assert checkpoint_module.read_checkpoint(checkpoint, config.run_hash()) is None
     assert checkpoint_module.read_checkpoint(checkpoint, "another-run")["n_updates"] == 0
+    # One that reads but cannot be restored (an evaluation env state for another number of sub-envs) stops the run
+    # with a clear error, and is kept.
+    checkpoint_module.write_checkpoint(checkpoint, model, evaluation, config.run_hash(), 0.0, [])
+    payload = checkpoint_module.read_checkpoint(checkpoint, config.run_hash())
+    payload["evaluation"]["env"]["num_envs"] = 99
+    checkpoint.write_bytes(gzip.compress(pickle.dumps(payload)))
+    saved = checkpoint.read_bytes()
+    (tmp_path / "out").mkdir()
+    with pytest.raises(RuntimeError, match="cannot be continued .*it is kept: delete it"):
+        train_into(config, tmp_path / "out", checkpoint_path=checkpoint)
+    assert checkpoint.read_bytes() == saved
 
 
 def test_a_checkpoint_left_half_written_by_a_dead_process_is_cleaned_up(tmp_path, monkeypatch):

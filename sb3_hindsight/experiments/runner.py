@@ -197,10 +197,16 @@ def train_into(
         model = build_model(config, env, tensorboard_log=tb_root, verbose=verbose)
         previous_wall, resumed_at = 0.0, []
     else:
-        model = get_algos()[config.algo].load(
-            io.BytesIO(checkpoint["model"]), env=env, device=config.device, tensorboard_log=tb_root, verbose=verbose
-        )
-        evaluation.set_state(checkpoint["evaluation"])
+        try:
+            model = get_algos()[config.algo].load(
+                io.BytesIO(checkpoint["model"]), env=env, device=config.device, tensorboard_log=tb_root, verbose=verbose
+            )
+            evaluation.set_state(checkpoint["evaluation"])
+        except Exception as error:  # noqa: BLE001 - e.g. a checkpoint of an older version of an env
+            raise RuntimeError(
+                f"The checkpoint {checkpoint_path} cannot be continued ({type(error).__name__}: {error}); it is kept: "
+                "delete it to train the run from the start."
+            ) from error
         previous_wall, resumed_at = checkpoint["wall_time_s"], [*checkpoint["resumed_at"], checkpoint["n_updates"]]
         if verbose >= 1:
             print(f"{config.run_name()}: continuing from its checkpoint at batch {checkpoint['n_updates']}")
