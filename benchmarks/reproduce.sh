@@ -393,6 +393,12 @@ large_envs_reduced() {
     sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs "${RUNS_LARGE_FULL:-2}" \
       -f benchmarks/results/reduced/fetchpush-b40000 --eval-episodes 64
   done
+  # Ms. Pac-man at batch size 2: the thesis's whole protocol (40000 batches, 101 evaluations of 240 episodes) but fewer
+  # runs, at the configs' rate; 2.5-3 h per run on one core, trained in parts (each run continues from its checkpoint).
+  for algo in hpg gcpg; do
+    sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 2 --runs "${RUNS_PACMAN_FULL:-1}" \
+      -f benchmarks/results/reduced/mspacman-b40000
+  done
   # and HPG at both extremes of R2 (seed 0; the thesis's search picked an extreme for this cell, ours is its middle)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs 1 --grid learning_rate=1e-5,5e-5,1e-4 \
     -f benchmarks/results/search/fetchpush-b40000 --eval-episodes 64

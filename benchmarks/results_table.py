@@ -245,7 +245,8 @@ def rst_table(cells: dict[tuple[str, str, int], dict], entries: list[dict]) -> s
     out: list[str] = []
     sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2))]
     sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16)))
-    sections.append(("FetchPush and Ms. Pac-man: reduced budgets (CPU) beside the thesis's", large_table(entries)))
+    large_title = "FetchPush and Ms. Pac-man on CPU (reduced budgets, or fewer runs) beside the thesis's"
+    sections.append((large_title, large_table(entries)))
     columns = ["environment", "algorithm", "ours (mean ± std)", "runs", "thesis (mean ± std)", "difference", "settings"]
     for title, markdown in sections:
         out += [f".. list-table:: {title}", "   :header-rows: 1", ""]
@@ -312,7 +313,7 @@ def main() -> None:
     out.write_text(
         f"{text}\n## Average performance, batch size 2\n\n{table(cells, 2)}\n"
         f"\n## Average performance, batch size 16 (HPG/GCPG family)\n\n{table(cells, 16)}\n"
-        f"\n## FetchPush and Ms. Pac-man (reduced budgets on CPU; the thesis's numbers are for its full protocol)\n\n"
+        f"\n## FetchPush and Ms. Pac-man (CPU: reduced budgets, or the full budget with fewer runs; the thesis's are full)\n\n"
         f"{large_table(entries)}\n"
     )
     docs = Path(__file__).parent.parent / "docs" / "guide" / "results_ours.rst"
