@@ -256,7 +256,7 @@ class GreedyEvalCallback(BaseCallback):
             for :meth:`set_state` in a run that continues this one
         """
         env = self.eval_env
-        return copy.deepcopy(
+        state = copy.deepcopy(
             {
                 "timesteps": self.evaluations_timesteps,
                 "batches": self.evaluations_batches,
@@ -264,9 +264,10 @@ class GreedyEvalCallback(BaseCallback):
                 "length": self.evaluations_length,
                 "successes": self.evaluations_successes,
                 "evaluated": self._evaluated,
-                "env": env.get_state() if isinstance(env, VecEnv) and hasattr(env, "get_state") else None,
             }
         )
+        state["env"] = env.get_state() if isinstance(env, VecEnv) and hasattr(env, "get_state") else None  # a copy already
+        return state
 
     def set_state(self, state: dict[str, Any]) -> None:
         """
@@ -274,17 +275,18 @@ class GreedyEvalCallback(BaseCallback):
 
         :param state: the saved state; its env state is restored into ``eval_env``, which must be a VecEnv then
         """
-        state = copy.deepcopy(state)
+        env_state = state["env"]  # set_state copies it
+        state = copy.deepcopy({key: value for key, value in state.items() if key != "env"})
         self.evaluations_timesteps = state["timesteps"]
         self.evaluations_batches = state["batches"]
         self.evaluations_results = state["results"]
         self.evaluations_length = state["length"]
         self.evaluations_successes = state["successes"]
         self._evaluated = state["evaluated"]
-        if state["env"] is not None:
+        if env_state is not None:
             if not (isinstance(self.eval_env, VecEnv) and hasattr(self.eval_env, "set_state")):
                 raise ValueError("The saved evaluation env state needs an evaluation VecEnv with set_state.")
-            self.eval_env.set_state(state["env"])
+            self.eval_env.set_state(env_state)
 
     def _on_training_start(self) -> None:
         self._maybe_evaluate(force=not self.evaluations_results)  # a resumed run evaluates on its schedule only
