@@ -29,6 +29,7 @@ from sb3_hindsight.experiments.config import (
     policy_kwargs_from_config,
     resolve_run_config,
 )
+from sb3_hindsight.experiments.runner import checkpoint_path_for
 
 th.set_num_threads(1)
 
@@ -217,6 +218,12 @@ def test_dry_run_lists_unfinished_runs_and_trains_nothing(tmp_path, capsys):
     assert cli.main([*argv, "--dry-run"]) == 0
     out = capsys.readouterr().out
     assert "sweep: dry run, 1 finished, 1 to train" in out and f"to train: {listed[1]}" in out
+    assert "continues from its checkpoint" not in out
+    checkpoint = checkpoint_path_for(Path(listed[1]))
+    checkpoint.touch()  # the dry run only says that it is there; it reads nothing
+    assert cli.main([*argv, "--dry-run"]) == 0
+    assert f"to train: {listed[1]}\n  continues from its checkpoint {checkpoint}\n" in capsys.readouterr().out
+    checkpoint.unlink()
     assert sorted(p.name for p in (tmp_path / "hpg").iterdir() if not p.name.startswith(".")) == [Path(listed[0]).name]
 
 

@@ -78,7 +78,8 @@ def is_finished(run_dir: Path) -> bool:
 
 def print_dry_run(run_dirs: Sequence[Path], name: str = "sweep") -> list[Path]:
     """
-    Print ``to train: <folder>`` for each run that has not finished, then ``<name>: dry run, N finished, M to train``.
+    Print ``to train: <folder>`` for each run that has not finished (and, below it, the checkpoint it would continue
+    from, if any), then ``<name>: dry run, N finished, M to train``.
 
     :param run_dirs: the folders of the runs a command would train
     :param name: the command, for the last line
@@ -87,6 +88,8 @@ def print_dry_run(run_dirs: Sequence[Path], name: str = "sweep") -> list[Path]:
     to_train = [run_dir for run_dir in run_dirs if not is_finished(run_dir)]
     for run_dir in to_train:
         print(f"to train: {run_dir}")
+        if checkpoint_path_for(run_dir).exists():
+            print(f"  continues from its checkpoint {checkpoint_path_for(run_dir)}")
     print(f"{name}: dry run, {len(run_dirs) - len(to_train)} finished, {len(to_train)} to train", flush=True)
     return to_train
 
