@@ -321,6 +321,11 @@ search_bitflip16_floor() {
     weighted_critic_targets=False "$FLOOR_POLICY" learning_rate=1e-4 --grid critic_learning_rate=1e-5,5e-6,1e-6,5e-7
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-floor-ordinary-first --hyperparams critic=mc \
     weighted_critic_targets=False correct_first_action=True "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
+  # The critic's time input scaled to [1/16, 1] instead of the raw 1-based step (seed 0 only)
+  local time_scaled="policy_kwargs=\"dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',"
+  time_scaled+=" probability_floor=1e-12, time_scale=1/16)\""
+  sweep --algo hahc --env $env --runs 1 -f $f --label HAHC_MC-floor-timescale --hyperparams critic=mc "$time_scaled" \
+    learning_rate=1e-4 --grid critic_learning_rate=1e-5,1e-6
   # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
   script benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
   # then (trains its own four runs, ~15 min): python benchmarks/critic_signal.py --env $env --seed 0 \
