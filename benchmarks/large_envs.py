@@ -89,7 +89,10 @@ batch size 2 and 12-20 at 16 on one core. FetchPush at batch size 2 is the one c
 a CPU: the same part also runs HPG and GCPG there for 40000 batches with an evaluation every 400, as the thesis,
 but 64 greedy episodes per evaluation instead of 512 (two runs each, 1.3-1.8 h per run on one core;
 ``benchmarks/results/reduced/fetchpush-b40000/``), and HPG at both ends of R2, 1e-5 and 1e-4 (seed 0;
-``benchmarks/results/search/fetchpush-b40000/``)::
+``benchmarks/results/search/fetchpush-b40000/``). Ms. Pac-man at batch size 2 runs the thesis's whole protocol
+(101 evaluations of 240 episodes; about 2.5 h per run; ``benchmarks/results/reduced/mspacman-b40000/``), and HPG on
+FetchPush at batch size 16 runs 1500 of its 12500 batches at R2's largest rate, 1e-4 (seed 0, about 40 minutes;
+``benchmarks/results/search/fetchpush-bs16-b1500/``)::
 
     WORKERS=2 bash benchmarks/reproduce.sh large_envs_reduced
 """
