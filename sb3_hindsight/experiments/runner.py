@@ -88,8 +88,9 @@ def print_dry_run(run_dirs: Sequence[Path], name: str = "sweep") -> list[Path]:
     to_train = [run_dir for run_dir in run_dirs if not is_finished(run_dir)]
     for run_dir in to_train:
         print(f"to train: {run_dir}")
-        if checkpoint_path_for(run_dir).exists():
-            print(f"  continues from its checkpoint {checkpoint_path_for(run_dir)}")
+        checkpoint = checkpoint_path_for(run_dir)
+        if checkpoint.exists():
+            print(f"  continues from its checkpoint {checkpoint}")
     print(f"{name}: dry run, {len(run_dirs) - len(to_train)} finished, {len(to_train)} to train", flush=True)
     return to_train
 
