@@ -399,11 +399,12 @@ large_envs_reduced() {
       -f benchmarks/results/reduced/fetchpush-b40000 --eval-episodes 64
   done
   # Ms. Pac-man at batch size 2: the thesis's whole protocol (40000 batches, 101 evaluations of 240 episodes) but fewer
-  # runs, at the configs' rate; 2.5-3 h per run on one core, trained in parts (each run continues from its checkpoint).
-  for algo in hpg gcpg; do
-    sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 2 --runs "${RUNS_PACMAN_FULL:-1}" \
-      -f benchmarks/results/reduced/mspacman-b40000
-  done
+  # runs (HPG seeds 0-1, GCPG seed 0), at the configs' rate; 2.4-2.7 h per run on one core (a stopped run continues
+  # from its checkpoint).
+  sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 2 --runs "${RUNS_PACMAN_FULL:-2}" \
+    -f benchmarks/results/reduced/mspacman-b40000
+  sweep --algo gcpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 2 --runs "${RUNS_PACMAN_FULL:-1}" \
+    -f benchmarks/results/reduced/mspacman-b40000
   # FetchPush at batch size 16, HPG at R2's largest rate for 1500 of 12500 batches (seed 0; see RESULTS.md)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 1500 \
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/fetchpush-bs16-b1500
