@@ -399,7 +399,7 @@ large_envs_reduced() {
       -f benchmarks/results/reduced/fetchpush-b40000 --eval-episodes 64
   done
   # Ms. Pac-man at batch size 2: the thesis's whole protocol (40000 batches, 101 evaluations of 240 episodes) but fewer
-  # runs (HPG seeds 0-1, GCPG seed 0), at the configs' rate; 2.4-2.7 h per run on one core (a stopped run continues
+  # runs (HPG seeds 0-1, GCPG seed 0), at the configs' rate; 2.4-2.8 h per run on one core (a stopped run continues
   # from its checkpoint).
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 2 --runs "${RUNS_PACMAN_FULL:-2}" \
     -f benchmarks/results/reduced/mspacman-b40000
