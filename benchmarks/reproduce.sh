@@ -408,6 +408,11 @@ large_envs_reduced() {
   # FetchPush at batch size 16, HPG at R2's largest rate for 1500 of 12500 batches (seed 0; see RESULTS.md)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 1500 \
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/fetchpush-bs16-b1500
+  # FetchPush at batch size 16, HPG and GCPG at 1e-4 for 4000 of 12500 batches (seed 0; 1.4-1.7 h per run on one core)
+  for algo in hpg gcpg; do
+    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 4000 \
+      --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
+  done
   # FetchPush at batch size 2, HPG at both extremes of R2 (seed 0; the thesis's search picked an extreme, ours is R2's middle)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs 1 --grid learning_rate=1e-5,5e-5,1e-4 \
     -f benchmarks/results/search/fetchpush-b40000 --eval-episodes 64

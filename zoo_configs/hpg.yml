@@ -95,6 +95,7 @@ sb3_hindsight/FourRooms-v0-bs16:
 #   FetchPush    bs2: 40000 / 800                      bs16: 15000 / 300
 # The thesis searched the policy learning rate over R2 = {1, 2.5, 5, 7.5, 10} x 10^-5 (--grid learning_rate=R2);
 # 5e-5 (a value of R2) is a starting point, to be replaced by the search's result.
+# At FetchPush bs16, HPG at 5e-5 has not learned by batch 2250; at 1e-4 it learns from about batch 1000 (RESULTS.md).
 # Evaluation: 240 greedy episodes for Ms. Pac-man, 512 for FetchPush. Active goals: 8 (bs2), 3 (bs16).
 # The thesis ran no value baseline on these two envs (baseline=True uses the default baseline_learning_rate).
 # Networks (thesis 4.2.3), Glorot initialisation:
