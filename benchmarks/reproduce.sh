@@ -413,6 +413,9 @@ large_envs_reduced() {
     sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 4000 \
       --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
   done
+  # Ms. Pac-man at batch size 16, HPG at 1e-4 at the reduced budget above (600 batches, seeds 0-1; about 30 minutes per run)
+  sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 600 --eval-freq 30 \
+    --eval-episodes 60 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/mspacman-bs16-lr1e-4
   # FetchPush at batch size 2, HPG at both extremes of R2 (seed 0; the thesis's search picked an extreme, ours is R2's middle)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs 1 --grid learning_rate=1e-5,5e-5,1e-4 \
     -f benchmarks/results/search/fetchpush-b40000 --eval-episodes 64
