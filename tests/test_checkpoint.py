@@ -153,10 +153,10 @@ def test_a_checkpoint_left_half_written_by_a_dead_process_is_cleaned_up(tmp_path
     assert sorted(p.name for p in checkpoint.parent.iterdir()) == sorted([checkpoint.name, ours.name])
 
 
-def sweep_command(log_folder: Path, checkpoint_minutes: str, workers: str = "1") -> list[str]:
+def sweep_command(log_folder: Path, checkpoint_minutes: str, workers: str = "1", n_batches: str = "300") -> list[str]:
     return [
         sys.executable, "-m", "sb3_hindsight", "sweep", "--algo", "hpg", "--env", "sb3_hindsight/BitFlipping8-v0",
-        "--runs", "1", "--n-batches", "300", "--eval-freq", "20", "--eval-episodes", "4", "--workers", workers,
+        "--runs", "1", "--n-batches", n_batches, "--eval-freq", "20", "--eval-episodes", "4", "--workers", workers,
         "--hyperparams", "policy_kwargs=dict(net_arch=[16])", "-f", str(log_folder),
         "--checkpoint-minutes", checkpoint_minutes,
     ]  # fmt: skip
@@ -194,3 +194,42 @@ def test_killed_sweep_continues_its_run_from_the_checkpoint(workers, tmp_path):
     resumed_at = json.loads((run_dir / "summary.json").read_text())["resumed_at_batches"]
     assert len(resumed_at) == 1 and 0 < resumed_at[0] < 300
     assert_same_run(run_dir_for(config, reference), run_dir)
+
+
+def live_processes_in_group(pgid: int) -> list[int]:
+    """The pids of a process group's processes that are not zombies (from Linux's /proc)."""
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            state, _, group = stat.read_text().rsplit(")", 1)[1].split()[:3]
+        except (OSError, IndexError):  # the process ended while we looked
+            continue
+        if int(group) == pgid and state != "Z":
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_terminated_sweep_stops_its_workers(tmp_path):
+    """SIGTERM to the sweep alone (what ``kill`` and job schedulers send) ends its pool's workers too: left running, a
+    worker would go on training for nobody, and a restarted sweep would train the same run beside it."""
+    command = sweep_command(tmp_path, "0.0005", workers="2", n_batches="100000")  # a run that cannot finish here
+    process = subprocess.Popen(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=SUBPROCESS_ENV, start_new_session=True
+    )
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not list(tmp_path.glob("hpg/.checkpoint-*")):
+            assert process.poll() is None, "the sweep ended before it could be stopped"
+            time.sleep(0.05)
+        assert len(live_processes_in_group(process.pid)) >= 2, "the run should train in a worker process"
+        os.kill(process.pid, signal.SIGTERM)
+        assert process.wait(timeout=60) != 0
+        deadline = time.time() + 30
+        while time.time() < deadline and live_processes_in_group(process.pid):
+            time.sleep(0.1)
+        assert live_processes_in_group(process.pid) == [], "the sweep's workers outlived it"
+    finally:
+        if live_processes_in_group(process.pid):
+            os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=30)

@@ -21,8 +21,10 @@ import json
 import multiprocessing
 import os
 import shutil
+import signal
 import socket
 import tempfile
+import threading
 import time
 import traceback
 import uuid
@@ -564,7 +566,7 @@ def run_sweep(
         checkpoint = str(checkpoint_path_for(run_dir).resolve())
         return config.to_dict(), tensorboard_log, verbose, num_threads, checkpoint, checkpoint_interval_s
 
-    try:
+    with _sigterm_as_exit(), contextlib.closing(bar):
         if not todo:
             pass
         elif backend == "ray":
@@ -594,9 +596,28 @@ def run_sweep(
             _run_pool(todo, record, workers, worker_args)
         else:
             raise ValueError(f"unknown backend {backend!r} (use 'process' or 'ray').")
-    finally:
-        bar.close()
     return result
+
+
+@contextlib.contextmanager
+def _sigterm_as_exit() -> Iterator[None]:
+    """
+    Let SIGTERM (``kill``, a job scheduler) end the sweep by ``SystemExit``, so that it stops its workers on the way out;
+    the default action would end this process alone and leave each worker training a run nobody stores.
+    Signal handlers can only be set from the main thread; elsewhere SIGTERM keeps its handler.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def exit_on_sigterm(signum: int, frame: Any) -> None:
+        raise SystemExit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, exit_on_sigterm)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
 
 
 def _run_pool(
@@ -619,8 +640,18 @@ def _run_pool(
                     error = future.exception()
                     record(config, run_dir, error if error is not None else future.result())
         except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
+            _stop_pool(pool)
             raise
+
+
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Cancel the runs not started and end the running ones: ``shutdown`` alone would let each finish first."""
+    workers = list((pool._processes or {}).values())  # no public handle on the workers before Python 3.14
+    pool.shutdown(wait=False, cancel_futures=True)
+    for worker in workers:
+        worker.terminate()
+    for worker in workers:
+        worker.join()
 
 
 @contextlib.contextmanager
