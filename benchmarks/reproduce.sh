@@ -327,11 +327,11 @@ search_bitflip16_floor() {
   sweep --algo hahc --env $env --runs 1 -f $f --label HAHC_MC-floor-timescale --hyperparams critic=mc "$time_scaled" \
     learning_rate=1e-4 --grid critic_learning_rate=1e-5,1e-6
   # Every achieved goal (max_active_goals=None, the original HPG code's setting for bit flipping) instead of the
-  # thesis tables' 8 per episode: HAHC_MC-floor at its definitive rates and HPG at its definitive rate
+  # thesis tables' 8 per episode: HAHC_MC-floor and HPG at their definitive rates, seeds 0-4
   local all_goals=benchmarks/results/search/bitflip16-allgoals
-  sweep --algo hahc --env $env --runs "$runs" -f $all_goals --label HAHC_MC-floor-allgoals --hyperparams critic=mc \
+  sweep --algo hahc --env $env --runs 5 -f $all_goals --label HAHC_MC-floor-allgoals --hyperparams critic=mc \
     "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7 max_active_goals=None
-  sweep --algo hpg --env $env --runs "$runs" -f $all_goals --label HPG-allgoals --hyperparams learning_rate=1e-3 \
+  sweep --algo hpg --env $env --runs 5 -f $all_goals --label HPG-allgoals --hyperparams learning_rate=1e-3 \
     max_active_goals=None
   # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
   script benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
