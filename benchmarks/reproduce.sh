@@ -195,6 +195,17 @@ search_empty_room() {
     --grid critic_learning_rate=1e-5,1e-6
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-ordinary --hyperparams critic=mc \
     weighted_critic_targets=False learning_rate=5e-4 --grid critic_learning_rate=1e-4,1e-5,1e-6
+  # Every achieved goal (max_active_goals=None) instead of the thesis tables' 8 per episode, at the definitive rows'
+  # settings, seeds 0-9 (an episode of 32 steps can achieve up to 32 goals)
+  local all_goals=benchmarks/results/search/emptyroom-allgoals
+  sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-10} -f $all_goals --label HPG-allgoals \
+    --hyperparams learning_rate=1e-3 max_active_goals=None
+  for critic in mc:HAHC_MC expected_sarsa:HAHC_B; do
+    sweep --algo hahc --env $env --runs ${RUNS_ALL_GOALS:-10} -f $all_goals --label ${critic##*:}-allgoals \
+      --hyperparams critic=${critic%%:*} learning_rate=5e-4 critic_learning_rate=1e-7 max_active_goals=None
+  done
+  sweep --algo hac --env $env --runs ${RUNS_ALL_GOALS:-10} -f $all_goals --label HAC_MC-floor-allgoals \
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-5 max_active_goals=None
 }
 
 # Four rooms, HPG's policy rate (the other estimators take empty room's rates), and HPG+B-floor's.
@@ -224,6 +235,13 @@ search_four_rooms() {
   script benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 37)
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
+  # Every achieved goal (max_active_goals=None) instead of the thesis tables' 8 per episode, HPG and HAHC_MC at the
+  # definitive rows' settings, seeds 0-4
+  f=benchmarks/results/search/fourrooms-allgoals
+  sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HPG-allgoals \
+    --hyperparams learning_rate=1e-4 max_active_goals=None
+  sweep --algo hahc --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HAHC_MC-allgoals \
+    --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7 max_active_goals=None
 }
 
 # Four rooms at batch size 16 (3 seeds): GCPG's policy rate (at bit flipping 8's 1e-3 it scored 3.95 against the
@@ -423,6 +441,12 @@ large_envs_reduced() {
   # Ms. Pac-man at batch size 16, HPG at 1e-4 at the reduced budget above (600 batches, seeds 0-1; about 30 minutes per run)
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 600 --eval-freq 30 \
     --eval-episodes 60 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/mspacman-bs16-lr1e-4
+  # Ms. Pac-man at batch size 16, HPG and GCPG at the configs' rate for 2000 of 12500 batches (seed 0; 2-2.5 h per run
+  # on one core)
+  for algo in hpg gcpg; do
+    sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 1 --n-batches 2000 --eval-freq 125 \
+      --eval-episodes 60 -f benchmarks/results/reduced/mspacman-bs16-b2000
+  done
   # FetchPush at batch size 2, HPG at both extremes of R2 (seed 0; the thesis's search picked an extreme, ours is R2's middle)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs 1 --grid learning_rate=1e-5,5e-5,1e-4 \
     -f benchmarks/results/search/fetchpush-b40000 --eval-episodes 64

@@ -16,7 +16,8 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting; on bit
-#   flipping 16 HPG and HAHC_MC learn sooner with it and score higher: benchmarks/results/search/bitflip16-allgoals).
+#   flipping 16 and the grid worlds HPG and HAHC learn sooner with it and score higher:
+#   benchmarks/results/search/{bitflip16,emptyroom,fourrooms}-allgoals).
 # Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for
 #   bit flipping 16 and empty room (where empty room's own search confirmed it); four rooms has its own search
 #   (1e-4; 1e-3 stays for HPG+B with the floor at batch size 2 and for HPG at batch size 16). HPG+B with the floor

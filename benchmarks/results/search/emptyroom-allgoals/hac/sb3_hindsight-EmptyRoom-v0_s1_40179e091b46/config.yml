@@ -1,0 +1,34 @@
+config:
+  algo: hac
+  env_id: sb3_hindsight/EmptyRoom-v0
+  seed: 1
+  n_batches: 2200
+  eval_freq: 22
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+      probability_floor=1e-12)
+    learning_rate: 0.001
+    critic: mc
+    critic_learning_rate: 1.0e-05
+    max_active_goals: null
+    batch_size: 2
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: HAC_MC-floor-allgoals
+  config_key: sb3_hindsight/EmptyRoom-v0
+seed: 1
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 99e8de1a3976f8f54490495e2d1e95c9d1bb9fe2
+  dirty: true
+label: HAC_MC-floor-allgoals
+setting_hash: 2cd363db5056
+run_hash: 40179e091b46

@@ -1,0 +1,33 @@
+config:
+  algo: hahc
+  env_id: sb3_hindsight/EmptyRoom-v0
+  seed: 0
+  n_batches: 2200
+  eval_freq: 22
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')
+    learning_rate: 0.0005
+    critic: mc
+    critic_learning_rate: 1.0e-07
+    max_active_goals: null
+    batch_size: 2
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: HAHC_MC-allgoals
+  config_key: sb3_hindsight/EmptyRoom-v0
+seed: 0
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 99e8de1a3976f8f54490495e2d1e95c9d1bb9fe2
+  dirty: true
+label: HAHC_MC-allgoals
+setting_hash: ea050cb06a6c
+run_hash: f6868162ceab

@@ -1,0 +1,33 @@
+config:
+  algo: hpg
+  env_id: sb3_hindsight/FourRooms-v0
+  seed: 1
+  n_batches: 10000
+  eval_freq: 100
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')
+    learning_rate: 0.0001
+    baseline: false
+    baseline_learning_rate: 1.0e-05
+    max_active_goals: null
+    batch_size: 2
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: HPG-allgoals
+  config_key: sb3_hindsight/FourRooms-v0
+seed: 1
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 99e8de1a3976f8f54490495e2d1e95c9d1bb9fe2
+  dirty: true
+label: HPG-allgoals
+setting_hash: 39a471c7a36f
+run_hash: 445bcaecabf9
