@@ -206,6 +206,10 @@ search_empty_room() {
   done
   sweep --algo hac --env $env --runs ${RUNS_ALL_GOALS:-10} -f $all_goals --label HAC_MC-floor-allgoals \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-5 max_active_goals=None
+  sweep --algo hac --env $env --runs ${RUNS_ALL_GOALS:-10} -f $all_goals --label HAC_B-floor-allgoals \
+    --hyperparams critic=td "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-5 max_active_goals=None
+  sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-10} -f $all_goals --label HPG+B-floor-allgoals \
+    --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=1e-5 max_active_goals=None
 }
 
 # Four rooms, HPG's policy rate (the other estimators take empty room's rates), and HPG+B-floor's.

@@ -15,7 +15,7 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting; on empty
-#   room HAC_MC with the probability floor learns sooner with it: benchmarks/results/search/emptyroom-allgoals).
+#   room HAC with the probability floor learns sooner with it: benchmarks/results/search/emptyroom-allgoals).
 # Learning rates: the searches of benchmarks/results/search/ (bit flipping 8, empty room; a subset of R1 with critic
 #   rates down to 1e-7, 3 seeds): the best within R1 is 5e-4 / 1e-5 on both; other envs reuse it (RESULTS.md).
 #   (search: --grid learning_rate=R1 critic_learning_rate=R3, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}, R3 = {1,5} x 10^-{2..7}).
