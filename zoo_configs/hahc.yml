@@ -12,7 +12,7 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting; on bit
-#   flipping 16 and the grid worlds HPG and HAHC learn sooner with it and score higher:
+#   flipping 16 and the grid worlds HAHC learns sooner with it and scores higher (on empty room by 0.35):
 #   benchmarks/results/search/{bitflip16,emptyroom,fourrooms}-allgoals).
 # Learning rates: bit flipping 8's search (benchmarks/results/search/bitflip8, 3 seeds): see critic_learning_rate
 #   below; bit flipping 16 has a search of its own (below); the grid worlds: see RESULTS.md.

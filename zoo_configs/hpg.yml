@@ -16,7 +16,7 @@
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
 # max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting; on bit
-#   flipping 16 and the grid worlds HPG and HAHC learn sooner with it and score higher:
+#   flipping 16 and four rooms HPG learns sooner with it and scores higher, on empty room about the same:
 #   benchmarks/results/search/{bitflip16,emptyroom,fourrooms}-allgoals).
 # Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for
 #   bit flipping 16 and empty room (where empty room's own search confirmed it); four rooms has its own search
