@@ -239,13 +239,19 @@ search_four_rooms() {
   script benchmarks/generator_state.py -f $f/generator-state --modes reseeded --seeds $(seq 14 37)
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
-  # Every achieved goal (max_active_goals=None) instead of the thesis tables' 8 per episode, HPG and HAHC_MC at the
-  # definitive rows' settings, seeds 0-4
+  # Every achieved goal (max_active_goals=None) instead of the thesis tables' 8 per episode, HPG, HAHC and HAC
+  # (floor) at the definitive rows' settings, seeds 0-4
   f=benchmarks/results/search/fourrooms-allgoals
   sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HPG-allgoals \
     --hyperparams learning_rate=1e-4 max_active_goals=None
   sweep --algo hahc --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HAHC_MC-allgoals \
     --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7 max_active_goals=None
+  sweep --algo hac --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HAC_MC-floor-allgoals \
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-5 max_active_goals=None
+  sweep --algo hac --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HAC_B-floor-allgoals \
+    --hyperparams critic=td "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-5 max_active_goals=None
+  sweep --algo hahc --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HAHC_B-allgoals \
+    --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7 max_active_goals=None
 }
 
 # Four rooms at batch size 16 (3 seeds): GCPG's policy rate (at bit flipping 8's 1e-3 it scored 3.95 against the
@@ -349,12 +355,18 @@ search_bitflip16_floor() {
   sweep --algo hahc --env $env --runs 1 -f $f --label HAHC_MC-floor-timescale --hyperparams critic=mc "$time_scaled" \
     learning_rate=1e-4 --grid critic_learning_rate=1e-5,1e-6
   # Every achieved goal (max_active_goals=None, the original HPG code's setting for bit flipping) instead of the
-  # thesis tables' 8 per episode: HAHC_MC-floor and HPG at their definitive rates, seeds 0-4
+  # thesis tables' 8 per episode: HPG and the actor-critics (floor) at their definitive rates, seeds 0-4
   local all_goals=benchmarks/results/search/bitflip16-allgoals
   sweep --algo hahc --env $env --runs 5 -f $all_goals --label HAHC_MC-floor-allgoals --hyperparams critic=mc \
     "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7 max_active_goals=None
   sweep --algo hpg --env $env --runs 5 -f $all_goals --label HPG-allgoals --hyperparams learning_rate=1e-3 \
     max_active_goals=None
+  sweep --algo hac --env $env --runs 5 -f $all_goals --label HAC_B-floor-allgoals --hyperparams critic=td \
+    "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-4 max_active_goals=None
+  sweep --algo hac --env $env --runs 5 -f $all_goals --label HAC_MC-floor-allgoals --hyperparams critic=mc \
+    "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-5 max_active_goals=None
+  sweep --algo hahc --env $env --runs 5 -f $all_goals --label HAHC_B-floor-allgoals --hyperparams \
+    critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7 max_active_goals=None
   # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
   script benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
   # then (trains its own four runs, ~15 min): python benchmarks/critic_signal.py --env $env --seed 0 \

@@ -14,8 +14,10 @@
 #   eval_freq        training batches between greedy evaluations (plus one before training: 101 points)
 #   n_eval_episodes  greedy episodes per evaluation
 # Everything else is a constructor argument of the algorithm (policy_kwargs evaluated as in rl-zoo).
-# max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting; on empty
-#   room HAC with the probability floor learns sooner with it: benchmarks/results/search/emptyroom-allgoals).
+# max_active_goals: 8 as in the thesis tables; null uses every achieved goal (the original code's setting; with the
+#   probability floor HAC scores higher with it on empty room and bit flipping 16, where HAC_B scores 4.30 instead of
+#   3.82, and HAC_MC's four-rooms runs fall back less:
+#   benchmarks/results/search/{bitflip16,emptyroom,fourrooms}-allgoals).
 # Learning rates: the searches of benchmarks/results/search/ (bit flipping 8, empty room; a subset of R1 with critic
 #   rates down to 1e-7, 3 seeds): the best within R1 is 5e-4 / 1e-5 on both; other envs reuse it (RESULTS.md).
 #   (search: --grid learning_rate=R1 critic_learning_rate=R3, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}, R3 = {1,5} x 10^-{2..7}).
