@@ -21,8 +21,8 @@
 # Learning rates: our search on bit flipping 8 (benchmarks/results/search/, a subset of R1, 3 seeds), reused for
 #   bit flipping 16 and empty room (where empty room's own search confirmed it); four rooms has its own search
 #   (1e-4; 1e-3 stays for HPG+B with the floor at batch size 2 and for HPG at batch size 16). HPG+B with the floor
-#   at batch size 16 does better at 5e-4 on bit flipping 8 and 1e-4 on four rooms: pass learning_rate
-#   -- see benchmarks/results/RESULTS.md.
+#   at batch size 16 does better at 5e-4 on bit flipping 8 and 1e-4 on four rooms, and at batch size 2 on bit
+#   flipping 16 at 5e-4 with baseline_learning_rate 1e-4: pass them -- see benchmarks/results/RESULTS.md.
 #   (search: --grid learning_rate=R1 baseline_learning_rate=R1, 10 runs; R1 = {1,5} x 10^-{2,3,4,5}).
 # Hyperparameter-search budgets (thesis Table 4.1; pass --n-batches/--eval-freq):
 #   BitFlipping8  bs2: 4000 batches / eval every 40   bs16: 1400 / 14
