@@ -240,7 +240,7 @@ search_four_rooms() {
   # then: python benchmarks/policy_entropy.py $f --env $env --out $f/policy_entropy.md (reads the runs' model.zip,
   # which the committed folder leaves out: run these two sweeps with -f on a new folder and point it there)
   # Every achieved goal (max_active_goals=None) instead of the thesis tables' 8 per episode: HPG and HAHC, and HAC
-  # and HPG+B with the floor, at the definitive rows' settings, seeds 0-4 (HPG+B-floor, whose runs can collapse: 0-7)
+  # and HPG+B with the floor, at the definitive rows' settings, seeds 0-4 (HPG+B-floor, whose runs can collapse: 0-9)
   f=benchmarks/results/search/fourrooms-allgoals
   sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HPG-allgoals \
     --hyperparams learning_rate=1e-4 max_active_goals=None
@@ -252,7 +252,7 @@ search_four_rooms() {
     --hyperparams critic=td "$FLOOR_POLICY" learning_rate=1e-3 critic_learning_rate=1e-5 max_active_goals=None
   sweep --algo hahc --env $env --runs ${RUNS_ALL_GOALS:-5} -f $f --label HAHC_B-allgoals \
     --hyperparams critic=expected_sarsa learning_rate=5e-4 critic_learning_rate=1e-7 max_active_goals=None
-  sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-8} -f $f --label HPG+B-floor-allgoals \
+  sweep --algo hpg --env $env --runs ${RUNS_ALL_GOALS:-10} -f $f --label HPG+B-floor-allgoals \
     --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=1e-3 baseline_learning_rate=1e-5 max_active_goals=None
 }
 
@@ -371,6 +371,12 @@ search_bitflip16_floor() {
     critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7 max_active_goals=None
   sweep --algo hpg --env $env --runs 5 -f $all_goals --label HPG+B-floor-allgoals --hyperparams baseline=True \
     "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-5 max_active_goals=None
+  # HAHC_MC-floor's slower actor 5e-5 (seeds 0-1), and HPG+B-floor at 16 bits' own baseline rate 1e-4 (the definitive
+  # row's)
+  sweep --algo hahc --env $env --runs 2 -f $all_goals --label HAHC_MC-floor-allgoals --hyperparams critic=mc \
+    "$FLOOR_POLICY" learning_rate=5e-5 critic_learning_rate=1e-7 max_active_goals=None
+  sweep --algo hpg --env $env --runs 5 -f $all_goals --label HPG+B-floor-allgoals --hyperparams baseline=True \
+    "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-4 max_active_goals=None
   # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
   script benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
   # then (trains its own four runs, ~15 min): python benchmarks/critic_signal.py --env $env --seed 0 \
@@ -392,7 +398,7 @@ search_bitflip16_floor() {
     baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
   # and HPG+B-floor's baseline rate at the selected 5e-4 (1e-5 is in the sweep above): 1e-4, not bit flipping 8's 1e-5
   sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
-    learning_rate=5e-4 --grid baseline_learning_rate=1e-4,5e-5
+    learning_rate=5e-4 --grid baseline_learning_rate=1e-3,1e-4,5e-5
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_B-floor --hyperparams critic=expected_sarsa \
     "$FLOOR_POLICY" critic_learning_rate=1e-7 --grid learning_rate=1e-3,5e-4,1e-4
 }
@@ -424,8 +430,8 @@ definitive_floor() {
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
   # HPG+B-floor on bit flipping 16 at the baseline rate search_bitflip16_floor selected, 1e-4 (bit flipping 8's 1e-5,
-  # in the loop above, is its other setting); seeds 0-5 so far, of which 0-1 are the search's runs (same run hash)
-  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_BASELINE:-6} -f $OUT/bitflip16 \
+  # in the loop above, is its other setting); seeds 0-1 are the search's runs (same run hash)
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_BASELINE:-10} -f $OUT/bitflip16 \
     --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-4
 }
 
