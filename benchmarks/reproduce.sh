@@ -371,11 +371,10 @@ search_bitflip16_floor() {
     critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7 max_active_goals=None
   sweep --algo hpg --env $env --runs 5 -f $all_goals --label HPG+B-floor-allgoals --hyperparams baseline=True \
     "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-5 max_active_goals=None
-  # HAHC_MC-floor's slower actor 5e-5 (seeds 0-1), and HPG+B-floor at 16 bits' own baseline rate 1e-4 (the definitive
-  # row's)
-  sweep --algo hahc --env $env --runs 2 -f $all_goals --label HAHC_MC-floor-allgoals --hyperparams critic=mc \
+  # HAHC_MC-floor's slower actor 5e-5, and HPG+B-floor at 16 bits' own baseline rate 1e-4 (the definitive row's)
+  sweep --algo hahc --env $env --runs 5 -f $all_goals --label HAHC_MC-floor-allgoals --hyperparams critic=mc \
     "$FLOOR_POLICY" learning_rate=5e-5 critic_learning_rate=1e-7 max_active_goals=None
-  sweep --algo hpg --env $env --runs 5 -f $all_goals --label HPG+B-floor-allgoals --hyperparams baseline=True \
+  sweep --algo hpg --env $env --runs 10 -f $all_goals --label HPG+B-floor-allgoals --hyperparams baseline=True \
     "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-4 max_active_goals=None
   # Eq. 3.10 as the thesis prints it (one target per goal and step, shared by the episodes; an experiment's subclass)
   script benchmarks/eq310_as_printed.py -f $f --seeds $(seq 0 $((runs - 1))) --critic-rates 1e-4 1e-5 1e-6
@@ -466,10 +465,12 @@ large_envs_reduced() {
   # FetchPush at batch size 16, HPG at R2's largest rate for 1500 of 12500 batches (seed 0; see RESULTS.md)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 1500 \
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/fetchpush-bs16-b1500
-  # FetchPush at batch size 16, HPG and GCPG at 1e-4 for 4000 of 12500 batches (seed 0; 1.4-1.7 h per run on one core)
-  for algo in hpg gcpg; do
-    sweep --algo $algo --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 4000 \
-      --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
+  # FetchPush at batch size 16, HPG and GCPG at 1e-4 for 4000 of 12500 batches (HPG seeds 0-1, GCPG seed 0; 1.4-1.9 h
+  # per run on one core)
+  for algo_runs in hpg:2 gcpg:1; do
+    sweep --algo ${algo_runs%:*} --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs ${algo_runs#*:} \
+      --n-batches 4000 --eval-episodes 64 --hyperparams learning_rate=1e-4 \
+      -f benchmarks/results/reduced/fetchpush-bs16-b4000
   done
   # Ms. Pac-man at batch size 16, HPG at 1e-4 at the reduced budget above (600 batches, seeds 0-1; about 30 minutes per run)
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 600 --eval-freq 30 \

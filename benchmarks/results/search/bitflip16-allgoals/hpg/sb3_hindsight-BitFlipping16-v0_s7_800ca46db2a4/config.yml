@@ -1,0 +1,34 @@
+config:
+  algo: hpg
+  env_id: sb3_hindsight/BitFlipping16-v0
+  seed: 7
+  n_batches: 15000
+  eval_freq: 150
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+      probability_floor=1e-12)
+    learning_rate: 0.0005
+    baseline: true
+    baseline_learning_rate: 0.0001
+    max_active_goals: null
+    batch_size: 2
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: HPG+B-floor-allgoals
+  config_key: sb3_hindsight/BitFlipping16-v0
+seed: 7
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: 999ccc68a526da76ec47eb9f0514bfe3079a8ea8
+  dirty: false
+label: HPG+B-floor-allgoals
+setting_hash: e1507bc741f6
+run_hash: 800ca46db2a4
