@@ -467,11 +467,10 @@ large_envs_reduced() {
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/fetchpush-bs16-b1500
   # FetchPush at batch size 16, HPG and GCPG at 1e-4 for 4000 of 12500 batches (HPG seeds 0-1, GCPG seed 0; 1.4-1.9 h
   # per run on one core)
-  for algo_runs in hpg:2 gcpg:1; do
-    sweep --algo ${algo_runs%:*} --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs ${algo_runs#*:} \
-      --n-batches 4000 --eval-episodes 64 --hyperparams learning_rate=1e-4 \
-      -f benchmarks/results/reduced/fetchpush-bs16-b4000
-  done
+  sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 2 --n-batches 4000 \
+    --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
+  sweep --algo gcpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 4000 \
+    --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
   # Ms. Pac-man at batch size 16, HPG at 1e-4 at the reduced budget above (600 batches, seeds 0-1; about 30 minutes per run)
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 600 --eval-freq 30 \
     --eval-episodes 60 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/mspacman-bs16-lr1e-4
