@@ -32,7 +32,6 @@ from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_conf
 from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
 
 
-
 def constant_baseline_builder(value: float, build_model: Any = runner.build_model) -> Any:
     """``runner.build_model`` whose models start with the baseline ``b(s, g, t) = value`` everywhere."""
 

@@ -376,7 +376,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     th.set_num_threads(args.threads)
     performances = []
-    for seed, config in zip(args.seeds, configs):
+    for seed, config in zip(args.seeds, configs, strict=True):
         run_dir, summary = run_single(config, args.log_folder, force=args.force, verbose=args.verbose)
         performances.append(summary["average_performance"])
         print(

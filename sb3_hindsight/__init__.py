@@ -2,6 +2,8 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
+from stable_baselines3.common.base_class import BaseAlgorithm
+
 from sb3_hindsight.envs import register_envs
 from sb3_hindsight.hac import HAC
 from sb3_hindsight.hahc import HAHC
@@ -14,6 +16,6 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
 
 register_envs()
 
-ALGOS = {"hpg": HPG, "gcpg": GCPG, "hac": HAC, "hahc": HAHC}
+ALGOS: dict[str, type[BaseAlgorithm]] = {"hpg": HPG, "gcpg": GCPG, "hac": HAC, "hahc": HAHC}
 
 __all__ = ["ALGOS", "GCPG", "HAC", "HAHC", "HPG", "__version__", "register_envs"]

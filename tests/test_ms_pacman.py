@@ -344,3 +344,11 @@ def test_compute_reward_matches_step_rewards(env):
     assert grid.shape == (len(achieved), len(goals))
     expected = np.where(np.all(achieved[:, None] == goals[None], axis=-1), T - time_steps[:, None], 0)
     np.testing.assert_array_equal(grid, expected)
+
+
+def test_missing_rom_is_a_clear_error(monkeypatch):
+    from ale_py import roms
+
+    monkeypatch.setattr(roms, "get_rom_path", lambda name: None)
+    with pytest.raises(FileNotFoundError, match="ships no 'ms_pacman' ROM"):
+        mp.make_ale(seed=0)

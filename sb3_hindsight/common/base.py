@@ -67,12 +67,13 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
     :param _init_setup_model: build the networks at construction.
     """
 
-    policy_aliases: ClassVar[dict[str, type[GoalConditionedPolicy]]] = {
+    # Ignored types: the aliases, policy and buffer narrow SB3's (dict and attribute types are invariant).
+    policy_aliases: ClassVar[dict[str, type[GoalConditionedPolicy]]] = {  # type: ignore[assignment]
         "MlpPolicy": MlpPolicy,
         "MultiInputPolicy": MultiInputPolicy,
         "CnnPolicy": CnnPolicy,
     }
-    policy: GoalConditionedPolicy
+    policy: GoalConditionedPolicy  # type: ignore[assignment]
     rollout_buffer: EpisodeBuffer  # type: ignore[assignment]
     hindsight: bool = True
 
@@ -113,7 +114,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
                 f"policy, as the thesis), got {action_space}: discretise the actions, as FetchPushDiscrete-v0 does."
             )
         super().__init__(
-            policy,
+            policy,  # type: ignore[arg-type]  # a GoalConditionedPolicy, not an ActorCriticPolicy
             env,
             learning_rate=learning_rate,
             n_steps=1,
@@ -151,7 +152,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         policy_kwargs = dict(self.policy_kwargs)
         policy_kwargs.setdefault("critic", self._critic_kind())
         policy_kwargs.setdefault("critic_learning_rate", self.critic_learning_rate)
-        self.policy = self.policy_class(self.observation_space, self.action_space, self.lr_schedule, **policy_kwargs)
+        self.policy = self.policy_class(  # type: ignore[assignment]
+            self.observation_space, self.action_space, self.lr_schedule, **policy_kwargs
+        )
         self.policy = self.policy.to(self.device)
         self.rollout_buffer = EpisodeBuffer(self.batch_size, self.observation_space, self.n_envs)  # type: ignore[arg-type]
         if self.env is not None:
@@ -159,7 +162,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
 
     def _bind_goal_env(self, env: VecEnv) -> None:
         check_goal_env(env.observation_space, env)
-        self._compute_reward = goal_env_method(env, "compute_reward")
+        compute_reward = goal_env_method(env, "compute_reward")
+        assert compute_reward is not None, "check_goal_env lets no env without compute_reward through"
+        self._compute_reward = compute_reward
         self._compute_terminated = goal_env_method(env, "compute_terminated")
 
     def set_env(self, env: GymEnv, force_reset: bool = True) -> None:

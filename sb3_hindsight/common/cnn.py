@@ -50,7 +50,7 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         goal_dim = _flat_dim(observation_space["desired_goal"])
         super().__init__(observation_space, features_dim=state_dim + goal_dim)
         self.state_dim, self.goal_dim = state_dim, goal_dim
-        self._state_ndim = len(observation_space["observation"].shape)
+        self._state_ndim = len(observation_space["observation"].shape or ())
 
     def state_features(self, observation: th.Tensor) -> th.Tensor:
         """
@@ -95,7 +95,7 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
 
     def __init__(self, observation_space: spaces.Dict, features_dim: int = 256) -> None:
         super().__init__(observation_space, features_dim)
-        image_shape = observation_space["observation"].shape
+        image_shape = observation_space["observation"].shape or ()
         if len(image_shape) != 3:
             raise ValueError(f"GoalCnnExtractor needs a channel-first image observation, got shape {image_shape}")
         self.image_shape = tuple(int(d) for d in image_shape)
@@ -118,7 +118,8 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
         for module in self.modules():
             if isinstance(module, (nn.Conv2d, nn.Linear)):
                 nn.init.xavier_uniform_(module.weight)
-                nn.init.zeros_(module.bias)
+                if module.bias is not None:
+                    nn.init.zeros_(module.bias)
 
     def state_features(self, observation: th.Tensor) -> th.Tensor:
         """

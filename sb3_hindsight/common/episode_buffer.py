@@ -162,7 +162,7 @@ class EpisodeBuffer:
         self.n_envs = n_envs
         self._capacity = initial_capacity
         self._obs = {
-            key: np.zeros((n_envs, initial_capacity + 1, *space.shape), dtype=space.dtype)
+            key: np.zeros((n_envs, initial_capacity + 1, *(space.shape or ())), dtype=space.dtype)
             for key, space in observation_space.spaces.items()
         }
         self._actions = np.zeros((n_envs, initial_capacity), dtype=np.int64)

@@ -290,7 +290,10 @@ class GoalConditionedPolicy(BasePolicy):
         init_weights(self.actor, weight_init, init_std)
         if optimizer_kwargs is None and optimizer_class is th.optim.Adam:
             self.optimizer_kwargs = {"fused": True}  # same Adam, one kernel: ~3x faster steps for these small nets
-        self.optimizer = self.optimizer_class(self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+        # Ignored as in SB3: optimizer_class is any torch optimizer, and Optimizer itself takes no lr.
+        self.optimizer = self.optimizer_class(  # type: ignore[call-arg]
+            self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+        )
 
         self.critic: GoalConditionedNetwork | None = None
         self.critic_optimizer: th.optim.Optimizer | None = None
@@ -300,7 +303,7 @@ class GoalConditionedPolicy(BasePolicy):
                 self.make_features_extractor(), n_outputs, self.critic_net_arch, activation_fn, time_input=True
             )
             init_weights(self.critic, weight_init, init_std if critic_init_std is None else critic_init_std)
-            self.critic_optimizer = self.optimizer_class(
+            self.critic_optimizer = self.optimizer_class(  # type: ignore[call-arg]
                 self.critic.parameters(), lr=critic_learning_rate, **self.optimizer_kwargs
             )
 
@@ -403,7 +406,7 @@ class GoalConditionedPolicy(BasePolicy):
         :return: ``[E, G, T]``.
         """
         n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
-        if n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
+        if action_mask is None or n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
             log_probs = self.action_log_probs(self.actor.forward_goals(self.preprocess(obs), goals))
             index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
             return log_probs.gather(-1, index).squeeze(-1)

@@ -20,7 +20,7 @@ import contextlib
 import copy
 import io
 import re
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import gymnasium as gym
 import numpy as np
@@ -99,7 +99,9 @@ class FetchPushDiscreteEnv(GoalEnv):
         import_gymnasium_robotics()
         self.base_env_id = base_env_id or newest_fetch_push_id()
         kwargs = {**(base_env_kwargs or {}), "reward_type": "sparse"}
-        self.base_env = gym.make(self.base_env_id, disable_env_checker=True, render_mode=render_mode, **kwargs).unwrapped
+        # Any: a gymnasium-robotics MujocoFetchEnv, whose model/data/goal attributes gymnasium.Env does not declare.
+        base_env = gym.make(self.base_env_id, disable_env_checker=True, render_mode=render_mode, **kwargs).unwrapped
+        self.base_env: Any = cast(Any, base_env)
         base_space = self.base_env.observation_space["observation"]
         if base_space.shape != (BASE_OBS_DIM,):
             raise ValueError(f"{self.base_env_id}: expected a {BASE_OBS_DIM}-D observation, got {base_space.shape}")

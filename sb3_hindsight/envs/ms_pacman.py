@@ -192,14 +192,17 @@ def make_ale(seed: int = 0) -> Any:
     :param seed: ALE's random seed (unused by the game without sticky actions).
     :return: the ``ale_py.ALEInterface``.
     """
-    from ale_py import ALEInterface, LoggerMode, roms
+    from ale_py import ALEInterface, LoggerMode, __version__, roms
 
     ALEInterface.setLoggerMode(LoggerMode.Error)
     ale = ALEInterface()
     ale.setInt("random_seed", int(seed))
     ale.setFloat("repeat_action_probability", 0.0)
     ale.setInt("frame_skip", 1)
-    ale.loadROM(roms.get_rom_path(ROM_NAME))
+    rom_path = roms.get_rom_path(ROM_NAME)
+    if rom_path is None:
+        raise FileNotFoundError(f"ale-py {__version__} ships no {ROM_NAME!r} ROM; ale-py >= 0.9 includes it.")
+    ale.loadROM(rom_path)
     return ale
 
 

@@ -427,7 +427,7 @@ class StatefulDummyVecEnv(DummyVecEnv):
         """
         if len(state["sub_envs"]) != self.num_envs:
             raise ValueError(f"The saved env state has {len(state['sub_envs'])} sub-envs, this VecEnv has {self.num_envs}.")
-        for env, saved in zip(self.envs, state["sub_envs"]):
+        for env, saved in zip(self.envs, state["sub_envs"], strict=True):
             for attributes in saved["wrappers"]:
                 vars(env).update(copy.deepcopy(attributes))
                 env = env.env  # type: ignore[attr-defined]

@@ -145,7 +145,9 @@ def parse_hyperparams(items: Iterable[str] | None) -> dict[str, Any]:
 
 def _split_top_level(text: str) -> list[str]:
     """Split on commas that are not inside brackets or quotes."""
-    parts, depth, quote, current = [], 0, "", []
+    parts: list[str] = []
+    current: list[str] = []
+    depth, quote = 0, ""
     for char in text:
         if quote:
             quote = "" if char == quote else quote

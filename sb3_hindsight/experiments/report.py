@@ -24,7 +24,7 @@ import math
 import re
 import warnings
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -426,7 +426,7 @@ def plot_learning_curves(
     fig.savefig(path)
 
 
-def plot_sensitivity(groups: dict[str, Sequence[Setting]], path: str | Path, title: str) -> None:
+def plot_sensitivity(groups: Mapping[str, Sequence[Setting]], path: str | Path, title: str) -> None:
     """
     :param groups: ``{label: its settings}`` (one env and batch size)
     :param path: PNG to write

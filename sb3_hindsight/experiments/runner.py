@@ -32,13 +32,16 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
 
 from sb3_hindsight.experiments.config import ConfigError, RunConfig, policy_kwargs_from_config
 from sb3_hindsight.experiments.metadata import run_metadata
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.base_class import BaseAlgorithm
 
 #: Files of a finished run folder.
 RUN_FILES = ("model.zip", "config.yml", "evaluations.npz", "summary.json")
@@ -48,7 +51,7 @@ UNBOUNDED_TIMESTEPS = 2**62
 DEFAULT_CHECKPOINT_INTERVAL_S = 600.0
 
 
-def get_algos() -> dict[str, type]:
+def get_algos() -> dict[str, type[BaseAlgorithm]]:
     """:return: ``sb3_hindsight.ALGOS`` (name to class)"""
     return dict(importlib.import_module("sb3_hindsight").ALGOS)
 

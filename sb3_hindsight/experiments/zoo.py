@@ -209,7 +209,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         overrides["n_eval_episodes"] = known.eval_episodes
     if known.algo is not None and not _flag_given(rest, "-conf", "--conf-file"):
         rest += ["--conf-file", str(default_config_file(known.algo))]
-    rl_zoo3.train.ExperimentManager = make_experiment_manager(known.variant, overrides)  # type: ignore[misc]
+    rl_zoo3.train.ExperimentManager = make_experiment_manager(known.variant, overrides)  # type: ignore[misc,assignment]
     sys.argv = ["rl_zoo3-train", *rest]
     rl_zoo3.train.train()
 
