@@ -42,8 +42,8 @@ Commands (2 CPU cores, one run at a time; bit flipping 8 runs take a few minutes
         -f benchmarks/results/dqn_her
     python benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 --n-batches 2200 --eval-freq 22 \
         -f benchmarks/results/dqn_her
-    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 --n-batches 15000 --eval-freq 150 \
-        -f benchmarks/results/dqn_her    # seed 0 only (CPU time): 8.81, 24 minutes
+    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 \
+        -f benchmarks/results/dqn_her    # 8.81, 8.90, 8.90; 24-32 minutes per seed
     python benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 \
         -f benchmarks/results/dqn_her    # about 35 minutes per seed (run as two processes, --seeds 0 and --seeds 1)
     sb3-hindsight report benchmarks/results/dqn_her

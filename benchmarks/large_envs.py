@@ -92,8 +92,8 @@ but 64 greedy episodes per evaluation instead of 512 (two runs each, 1.3-1.8 h p
 ``benchmarks/results/search/fetchpush-b40000/``). Ms. Pac-man at batch size 2 runs the thesis's whole protocol
 (101 evaluations of 240 episodes; about 2.5 h per run; ``benchmarks/results/reduced/mspacman-b40000/``), and HPG on
 FetchPush at batch size 16 runs HPG for 1500 of its 12500 batches at R2's largest rate, 1e-4 (seed 0, about 40
-minutes; ``benchmarks/results/search/fetchpush-bs16-b1500/``), and HPG and GCPG for 4000 at that rate (HPG seeds
-0-1, GCPG seed 0, 1.4-1.9 h per run; ``benchmarks/results/reduced/fetchpush-bs16-b4000/``); HPG on Ms. Pac-man at
+minutes; ``benchmarks/results/search/fetchpush-bs16-b1500/``), and HPG and GCPG for 4000 at that rate (seeds
+0-1, 1.3-1.9 h per run; ``benchmarks/results/reduced/fetchpush-bs16-b4000/``); HPG on Ms. Pac-man at
 batch size 16 also runs at 1e-4 at the reduced budget (seeds 0-1; ``benchmarks/results/search/mspacman-bs16-lr1e-4/``),
 and HPG and GCPG run there for 2000 of the 12500 batches at the configs' rate (seed 0, 2.3-2.6 h per run;
 ``benchmarks/results/reduced/mspacman-bs16-b2000/``)::

@@ -465,11 +465,11 @@ large_envs_reduced() {
   # FetchPush at batch size 16, HPG at R2's largest rate for 1500 of 12500 batches (seed 0; see RESULTS.md)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 1500 \
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/fetchpush-bs16-b1500
-  # FetchPush at batch size 16, HPG and GCPG at 1e-4 for 4000 of 12500 batches (HPG seeds 0-1, GCPG seed 0; 1.4-1.9 h
-  # per run on one core)
+  # FetchPush at batch size 16, HPG and GCPG at 1e-4 for 4000 of 12500 batches (seeds 0-1; 1.3-1.9 h per run on one
+  # core)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 2 --n-batches 4000 \
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
-  sweep --algo gcpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 1 --n-batches 4000 \
+  sweep --algo gcpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 16 --runs 2 --n-batches 4000 \
     --eval-episodes 64 --hyperparams learning_rate=1e-4 -f benchmarks/results/reduced/fetchpush-bs16-b4000
   # Ms. Pac-man at batch size 16, HPG at 1e-4 at the reduced budget above (600 batches, seeds 0-1; about 30 minutes per run)
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 600 --eval-freq 30 \
@@ -527,7 +527,7 @@ dqn_her() {
   local f=benchmarks/results/dqn_her
   script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds 0 1 --n-batches 2000 --eval-freq 20 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 --n-batches 2200 --eval-freq 22 -f $f
-  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 --n-batches 15000 --eval-freq 150 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 -f $f
   [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || sb3-hindsight report $f
 }
