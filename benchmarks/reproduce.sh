@@ -480,6 +480,10 @@ large_envs_reduced() {
     sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 1 --n-batches 2000 --eval-freq 125 \
       --eval-episodes 60 -f benchmarks/results/reduced/mspacman-bs16-b2000
   done
+  # The same HPG run without the thesis's cap of 3 active goals per episode (every achieved goal; about 1.3 h)
+  sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 1 --n-batches 2000 --eval-freq 125 \
+    --eval-episodes 60 -f benchmarks/results/search/mspacman-bs16-allgoals --label HPG-allgoals \
+    --hyperparams max_active_goals=None
   # FetchPush at batch size 2, HPG at both extremes of R2 (seed 0; the thesis's search picked an extreme, ours is R2's middle)
   sweep --algo hpg --env sb3_hindsight/FetchPushDiscrete-v0 --batch-size 2 --runs 1 --grid learning_rate=1e-5,5e-5,1e-4 \
     -f benchmarks/results/search/fetchpush-b40000 --eval-episodes 64

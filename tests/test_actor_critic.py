@@ -370,7 +370,7 @@ def test_update_losses_match_references(algo, kwargs):
     step = model._step
 
     def spy(loss, optimizer, name):
-        losses[name] = float(loss)
+        losses[name] = loss.detach().item()
         return step(loss, optimizer, name)
 
     model._step = spy  # type: ignore[method-assign]
