@@ -122,7 +122,7 @@ def test_batched_hpg_loss_matches_loop_over_goals_and_steps():
         return captured["data"]
 
     model.prepare_batch = capture_batch  # type: ignore[method-assign]
-    model._step = lambda loss, optimizer, name: captured.setdefault(name, float(loss))  # type: ignore[method-assign]
+    model._step = lambda loss, optimizer, name: captured.setdefault(name, loss.detach().item())  # type: ignore[method-assign]
     model.learn(1, reset_num_timesteps=False)
     # Recompute the last batch's loss with loops: one policy call per (episode, goal, step).
     data = captured["data"]
