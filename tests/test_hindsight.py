@@ -86,7 +86,7 @@ def test_loss_gradient_is_minus_terms_over_n(seed):
     loss = hindsight.policy_gradient_loss(lp, terms, th.tensor(alive))
     loss.backward()
     expected_terms = reference.hpg_terms(log_probs, original, lengths, rewards, alive, True, True, True)
-    assert float(loss) == pytest.approx(reference.surrogate_loss(log_probs, expected_terms, alive), rel=1e-9)
+    assert loss.detach().item() == pytest.approx(reference.surrogate_loss(log_probs, expected_terms, alive), rel=1e-9)
     # Weights carry no gradient: d loss / d log pi = -term / N.
     np.testing.assert_allclose(lp.grad.numpy(), -expected_terms * alive / len(lengths), rtol=1e-9, atol=1e-15)
 
@@ -123,7 +123,7 @@ def test_batch_without_reached_goals_gives_zero_finite_gradient():
     weights = hindsight.hindsight_weights(lp, original, mask)
     loss = hindsight.policy_gradient_loss(lp, hindsight.hpg_return_term(weights, th.zeros_like(lp), alive), alive)
     loss.backward()
-    assert float(loss) == 0.0
+    assert loss.detach().item() == 0.0
     assert th.isfinite(lp.grad).all() and float(lp.grad.abs().max()) == 0.0
 
 
@@ -133,7 +133,7 @@ def test_empty_goal_set_is_safe():
     weights = hindsight.hindsight_weights(lp, th.zeros(2, 3), mask)
     terms = hindsight.hpg_return_term(weights, th.zeros(2, 0, 3), th.zeros(2, 0, 3, dtype=th.bool))
     loss = hindsight.policy_gradient_loss(lp, terms, th.zeros(2, 0, 3, dtype=th.bool))
-    assert float(loss) == 0.0
+    assert loss.detach().item() == 0.0
     assert float(hindsight.effective_sample_size(weights, mask)) == 0.0
 
 
