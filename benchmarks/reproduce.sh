@@ -68,20 +68,18 @@ bitflip16() {
     critic_learning_rate=1e-6
 }
 
-# Both grid worlds, every algorithm of the thesis tables (batch size 2). $4: runs of HPG+B and HAC without the
-# probability floor, the rows that definitive_floor's -floor rows supersede (default: $3). $5: HPG's policy rate.
+# Both grid worlds, every algorithm of the thesis tables (batch size 2). $4: HPG's policy rate.
 grid_world() {
-  local env=$1 f=$2 runs=$3 no_floor=${4:-$3} hpg_rate=${5:-1e-3}
+  local env=$1 f=$2 runs=$3 hpg_rate=${4:-1e-3}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=$hpg_rate
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-4
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
   sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 \
     critic_learning_rate=1e-7
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-4 baseline_learning_rate=1e-5
-  sweep --algo hpg --env $env --runs "$no_floor" -f $f --hyperparams baseline=True learning_rate=1e-3 \
-    baseline_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
 }
 
 empty_room() {
@@ -98,7 +96,7 @@ empty_room() {
 
 four_rooms() {
   # HPG at search_four_rooms's rate
-  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} ${RUNS_FOUR_NO_FLOOR:-5} 1e-4
+  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} 1e-4
 }
 
 # Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines (bit flipping 8, empty room),
