@@ -55,7 +55,7 @@ def test_goal_aware_forward_equals_per_row_forward():
                 single = {key: value[i, t][None] for key, value in obs.items()}
                 single["desired_goal"] = goals[i, g][None]
                 expected = th.log_softmax(policy.logits(single), -1)[0, actions[i, t]]
-                assert float(fast[i, g, t]) == pytest.approx(float(expected), abs=1e-6)
+                assert fast[i, g, t].item() == pytest.approx(expected.item(), abs=1e-6)
 
 
 @pytest.mark.parametrize("lengths", [[4, 1, 3, 4, 2, 1, 4, 1], [4] * 8, [1] * 8])
