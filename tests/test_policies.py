@@ -123,8 +123,8 @@ def test_critic_init_std_sets_the_critic_initialisation_only():
     env = make_goal_vec_env(BITS, env_kwargs={"n_bits": 5})
     policy = HPG("MultiInputPolicy", env, baseline=True, seed=0, policy_kwargs={"critic_init_std": 1e-3}).policy
     assert policy.critic is not None
-    critic_weights = th.cat([p.flatten() for name, p in policy.critic.named_parameters() if "weight" in name])
-    actor_weights = th.cat([p.flatten() for name, p in policy.actor.named_parameters() if "weight" in name])
+    critic_weights = th.cat([p.detach().flatten() for name, p in policy.critic.named_parameters() if "weight" in name])
+    actor_weights = th.cat([p.detach().flatten() for name, p in policy.actor.named_parameters() if "weight" in name])
     assert float(critic_weights.abs().max()) <= 2e-3 < float(actor_weights.abs().max()) <= 2e-2
     assert 5e-4 < float(critic_weights.std()) < 1e-3 < 5e-3 < float(actor_weights.std())
 
