@@ -95,7 +95,7 @@ FetchPush at batch size 16 runs HPG for 1500 of its 12500 batches at R2's larges
 minutes; ``benchmarks/results/search/fetchpush-bs16-b1500/``), and HPG and GCPG for 4000 at that rate (seeds
 0-1, 1.3-1.9 h per run; ``benchmarks/results/reduced/fetchpush-bs16-b4000/``); HPG on Ms. Pac-man at
 batch size 16 also runs at 1e-4 at the reduced budget (seeds 0-1; ``benchmarks/results/search/mspacman-bs16-lr1e-4/``),
-and HPG and GCPG run there for 2000 of the 12500 batches at the configs' rate (HPG seeds 0-1, GCPG seed 0,
+and HPG and GCPG run there for 2000 of the 12500 batches at the configs' rate (seeds 0-1,
 1.1-2.6 h per run; ``benchmarks/results/reduced/mspacman-bs16-b2000/``), HPG also without the cap on active goals
 (seeds 0-1; ``benchmarks/results/search/mspacman-bs16-allgoals/``)::
 

@@ -472,12 +472,12 @@ large_envs_reduced() {
   # Ms. Pac-man at batch size 16, HPG at 1e-4 at the reduced budget above (600 batches, seeds 0-1; about 30 minutes per run)
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 600 --eval-freq 30 \
     --eval-episodes 60 --hyperparams learning_rate=1e-4 -f benchmarks/results/search/mspacman-bs16-lr1e-4
-  # Ms. Pac-man at batch size 16, HPG and GCPG at the configs' rate for 2000 of 12500 batches (HPG seeds 0-1, GCPG
-  # seed 0; 1-2.6 h per run on one core)
-  sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 2000 --eval-freq 125 \
-    --eval-episodes 60 -f benchmarks/results/reduced/mspacman-bs16-b2000
-  sweep --algo gcpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 1 --n-batches 2000 --eval-freq 125 \
-    --eval-episodes 60 -f benchmarks/results/reduced/mspacman-bs16-b2000
+  # Ms. Pac-man at batch size 16, HPG and GCPG at the configs' rate for 2000 of 12500 batches (seeds 0-1; 1-2.6 h
+  # per run on one core)
+  for algo in hpg gcpg; do
+    sweep --algo $algo --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 2000 --eval-freq 125 \
+      --eval-episodes 60 -f benchmarks/results/reduced/mspacman-bs16-b2000
+  done
   # The same HPG runs without the thesis's cap of 3 active goals per episode (every achieved goal; 1.3-1.8 h per run)
   sweep --algo hpg --env sb3_hindsight/MsPacmanGoal-v0 --batch-size 16 --runs 2 --n-batches 2000 --eval-freq 125 \
     --eval-episodes 60 -f benchmarks/results/search/mspacman-bs16-allgoals --label HPG-allgoals \
