@@ -36,12 +36,12 @@ Results go where ``sb3-hindsight report`` finds them, in the runner's layout:
 config's ``hyperparams`` hold only ``batch_size: 2``, the thesis batch size that the budget is counted in (the report
 groups columns by it); DQN's own arguments are under ``dqn_kwargs``. Label: ``DQN+HER``.
 
-Commands (2 CPU cores, one run at a time; bit flipping 8 runs take a few minutes each, empty room longer)::
+Commands (2 CPU cores, one run at a time)::
 
-    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds 0 1 --n-batches 2000 --eval-freq 20 \
-        -f benchmarks/results/dqn_her
-    python benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 --n-batches 2200 --eval-freq 22 \
-        -f benchmarks/results/dqn_her
+    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds 0 1 2 3 4 5 6 7 8 9 --n-batches 2000 \
+        --eval-freq 20 -f benchmarks/results/dqn_her    # about 1.5 minutes per seed
+    python benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 2 3 4 5 6 7 8 9 --n-batches 2200 \
+        --eval-freq 22 -f benchmarks/results/dqn_her    # about 5 minutes per seed
     python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 \
         -f benchmarks/results/dqn_her    # 8.81, 8.90, 8.90; 24-32 minutes per seed
     python benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 \

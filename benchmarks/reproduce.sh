@@ -54,17 +54,16 @@ actor_critics() {
 # HPG+B / GCPG / GCPG+B / HAC rates: bit flipping 8's search for bit flipping 16, empty room's for both grid worlds (within
 # the thesis's grid R1; HAHC's critic within R3). Settings outside R1 that our wider grid found better are extra rows.
 bitflip16() {
-  # no_floor: runs of the rows with a value network and no floor (definitive_floor's -floor rows supersede them)
-  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-10} no_floor=${RUNS_16_NO_FLOOR:-3}
+  local env=sb3_hindsight/BitFlipping16-v0 f=$OUT/bitflip16 runs=${RUNS_16:-10}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
-  sweep --algo hahc --env $env --runs "$no_floor" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
-  sweep --algo hpg --env $env --runs "$no_floor" -f $f --hyperparams baseline=True learning_rate=1e-3 \
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 \
     baseline_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$no_floor" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hahc --env $env --runs "$no_floor" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
     critic_learning_rate=1e-6
 }
 
@@ -416,7 +415,7 @@ definitive_floor() {
     sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$td_rate
   done
-  sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 --runs ${RUNS_B5000_B:-5} -f $OUT/bitflip8-b5000 --n-batches 5000 \
+  sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 --runs ${RUNS_B5000:-10} -f $OUT/bitflip8-b5000 --n-batches 5000 \
     --eval-freq 50 --label HPG+B-floor-b5000 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 \
     baseline_learning_rate=1e-5
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
@@ -507,7 +506,6 @@ bitflip8_b5000() {
   local budget="--n-batches 5000 --eval-freq 50"
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=1e-3 --label HPG-b5000
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=5e-4 --label GCPG-b5000
-  runs=${RUNS_B5000_B:-5}
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --label HPG+B-b5000 \
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \
@@ -527,8 +525,8 @@ bitflip8_b5000() {
 # The reference row: SB3's DQN + HerReplayBuffer under the same protocol and budgets (benchmarks/dqn_her.py).
 dqn_her() {
   local f=benchmarks/results/dqn_her
-  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds 0 1 --n-batches 2000 --eval-freq 20 -f $f
-  script benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 --n-batches 2200 --eval-freq 22 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds 0 1 2 3 4 5 6 7 8 9 --n-batches 2000 --eval-freq 20 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 2 3 4 5 6 7 8 9 --n-batches 2200 --eval-freq 22 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 -f $f
   [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || sb3-hindsight report $f
