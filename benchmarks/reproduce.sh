@@ -510,8 +510,6 @@ bitflip8_b5000() {
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \
     --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
-  runs=${RUNS_B5000_AC:-0}  # HAC/HAHC at this budget: not run yet (CPU time); RUNS_B5000_AC=3 runs them
-  [ "$runs" -gt 0 ] || return 0
   sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-b5000 \
     --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
   sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-b5000 \
