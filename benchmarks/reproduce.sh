@@ -400,7 +400,7 @@ search_bitflip16_floor() {
 }
 
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
-# rooms), and bit flipping 8's HPG+B-floor at the original code's 5000-batch budget too.
+# rooms), and bit flipping 8's HPG+B-floor and HAC-floor rows at the original code's 5000-batch budget too.
 definitive_floor() {
   local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr mc_lr n mc_rate td_rate
   # env:results folder:policy rate:HAC_MC's policy rate:runs:HAC_MC critic rate:HAC_B critic rate
@@ -415,9 +415,13 @@ definitive_floor() {
     sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$td_rate
   done
-  sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 --runs ${RUNS_B5000:-10} -f $OUT/bitflip8-b5000 --n-batches 5000 \
-    --eval-freq 50 --label HPG+B-floor-b5000 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 \
-    baseline_learning_rate=1e-5
+  local b5000="--runs ${RUNS_B5000:-10} -f $OUT/bitflip8-b5000 --n-batches 5000 --eval-freq 50"
+  sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HPG+B-floor-b5000 \
+    --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-5
+  sweep --algo hac --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HAC_MC-floor-b5000 \
+    --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hac --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HAC_B-floor-b5000 \
+    --hyperparams critic=td "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-5
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
