@@ -100,9 +100,9 @@ four_rooms() {
 
 # Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines (bit flipping 8, empty room),
 # search_bs16_four_rooms (GCPG, GCPG+B and HPG+B-floor on four rooms) and search_bs16_floor (HPG+B-floor on the bit
-# flipping envs). The other cells of bit flipping 16, and HPG on four rooms, were not searched at this batch size (CPU
-# time): they take bit flipping 8's rates. On these two envs the HPG+B cell is run with the original code's
-# probability floor only (label HPG+B-floor; see definitive_floor).
+# flipping envs). The other cells of bit flipping 16, and HPG and HPG+B on four rooms, were not searched at this batch
+# size (CPU time): they take bit flipping 8's rates. On these two envs HPG+B is also run with the original code's
+# probability floor (label HPG+B-floor; see definitive_floor).
 bs16() {
   local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
   local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
@@ -110,8 +110,8 @@ bs16() {
   # of GCPG+B:of HPG+B-floor:HPG+B-floor policy rate (HPG's and HPG+B's policy rate is 1e-3 everywhere)
   local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_8:5e-4
     EmptyRoom-v0:emptyroom:1e-3:1e-5:1e-4:$runs:$runs_b:$runs_b:0:-
-    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:0:$runs_b:$floor_16:1e-3
-    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:0:$runs_b:$floor_four:1e-4"
+    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_16:1e-3
+    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:$runs_b:$runs_b:$floor_four:1e-4"
   local target env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr
   for target in $targets; do
     IFS=: read -r env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr <<< "$target"
