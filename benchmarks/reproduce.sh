@@ -126,6 +126,10 @@ bs16() {
       --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=$floor_lr \
       baseline_learning_rate=$hpg_b
   done
+  # Bit flipping 16's HPG+B-floor at a baseline rate below R1, the best of search_bs16_floor: no decline after the peak
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --batch-size 16 --runs "$floor_16" -f $OUT/bitflip16 \
+    --label HPG+B-floor-baseline1e-6 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=1e-3 \
+    baseline_learning_rate=1e-6
 }
 
 # ---- learning-rate searches (subsets of the thesis grid R1; 3 seeds per setting; see RESULTS.md) ----
@@ -530,7 +534,7 @@ dqn_her() {
   script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds $(seq 0 9) --n-batches 2000 --eval-freq 20 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds $(seq 0 9) --n-batches 2200 --eval-freq 22 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 -f $f
-  script benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds $(seq 0 4) --n-batches 10000 --eval-freq 100 -f $f
   [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || sb3-hindsight report $f
 }
 
