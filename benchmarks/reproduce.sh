@@ -289,6 +289,9 @@ search_bs16_floor() {
       -f benchmarks/results/search/$(slug $env)-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
       learning_rate=${target##*:} --grid baseline_learning_rate=1e-4,1e-6
   done
+  # bit flipping 16 without the floor at that slower baseline (HPG+B at 1e-5 collapses without it)
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
+    -f benchmarks/results/search/bitflipping16-bs16 --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-6
   # four rooms at search_bs16_four_rooms's policy rate 1e-4: the slower baseline only (15 min per run)
   sweep --algo hpg --env sb3_hindsight/FourRooms-v0 --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_BS16:-2} \
     -f benchmarks/results/search/fourrooms-bs16 --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
