@@ -42,10 +42,10 @@ Commands (2 CPU cores, one run at a time)::
         --eval-freq 20 -f benchmarks/results/dqn_her    # about 1.5 minutes per seed
     python benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds 0 1 2 3 4 5 6 7 8 9 --n-batches 2200 \
         --eval-freq 22 -f benchmarks/results/dqn_her    # about 5 minutes per seed
-    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 \
-        -f benchmarks/results/dqn_her    # 8.81, 8.90, 8.90; 24-32 minutes per seed
-    python benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 --n-batches 10000 --eval-freq 100 \
-        -f benchmarks/results/dqn_her    # about 35 minutes per seed (run as two processes, --seeds 0 and --seeds 1)
+    python benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 3 --n-batches 15000 --eval-freq 150 \
+        -f benchmarks/results/dqn_her    # 8.81, 8.90, 8.90, 8.88; 24-33 minutes per seed
+    python benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds 0 1 2 3 4 --n-batches 10000 --eval-freq 100 \
+        -f benchmarks/results/dqn_her    # 16.44-16.68; 33-40 minutes per seed (seeds in two processes at once)
     sb3-hindsight report benchmarks/results/dqn_her
 """
 

@@ -536,7 +536,7 @@ dqn_her() {
   local f=benchmarks/results/dqn_her
   script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping8-v0 --seeds $(seq 0 9) --n-batches 2000 --eval-freq 20 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/EmptyRoom-v0 --seeds $(seq 0 9) --n-batches 2200 --eval-freq 22 -f $f
-  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds 0 1 2 --n-batches 15000 --eval-freq 150 -f $f
+  script benchmarks/dqn_her.py --env sb3_hindsight/BitFlipping16-v0 --seeds $(seq 0 3) --n-batches 15000 --eval-freq 150 -f $f
   script benchmarks/dqn_her.py --env sb3_hindsight/FourRooms-v0 --seeds $(seq 0 4) --n-batches 10000 --eval-freq 100 -f $f
   [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || sb3-hindsight report $f
 }
