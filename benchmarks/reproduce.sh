@@ -529,6 +529,11 @@ bitflip8_b5000() {
     --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-7
   sweep --algo hahc --env $env --runs "$runs" -f $f $budget --label HAHC_B-b5000 \
     --hyperparams critic=expected_sarsa learning_rate=1e-3 critic_learning_rate=1e-6
+  # HAC at the critic rate of the -critic1e-6 rows: whether the slower critic stops the decline after the peak
+  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-critic1e-6-b5000 \
+    --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-critic1e-6-b5000 \
+    --hyperparams critic=td learning_rate=1e-3 critic_learning_rate=1e-6
 }
 
 # The reference row: SB3's DQN + HerReplayBuffer under the same protocol and budgets (benchmarks/dqn_her.py).
