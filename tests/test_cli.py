@@ -94,6 +94,7 @@ def test_train_writes_results_with_provenance(tmp_path, capsys):
         assert set(meta["versions"]) == {"sb3_hindsight", "stable_baselines3", "torch", "gymnasium", "numpy"}
         assert meta["versions"]["torch"] in (th.__version__, th.__version__.split("+")[0])
         assert set(meta["git"]) == {"revision", "dirty"}
+        assert meta["machine"]["torch_cpu_capability"] == th.backends.cpu.get_cpu_capability()
     data = load_evaluations(run_dir)
     assert data["results"].shape == (3, 8)
     assert summary["average_performance"] == pytest.approx(data["results"].mean(axis=1).mean())

@@ -82,6 +82,7 @@ def test_final_evaluation_when_eval_freq_does_not_divide(tmp_path):
     assert meta["seed"] == 0
     assert set(meta["versions"]) == {"sb3_hindsight", "stable_baselines3", "torch", "gymnasium", "numpy"}
     assert set(meta["git"]) == {"revision", "dirty"}
+    assert meta["machine"]["torch_cpu_capability"] == th.backends.cpu.get_cpu_capability()
 
 
 def test_evaluation_does_not_change_training():

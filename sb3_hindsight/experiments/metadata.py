@@ -1,10 +1,12 @@
-"""Provenance recorded in every result file: package versions and the git revision of the code."""
+"""Provenance recorded in every result file: package versions, the git revision of the code and the machine."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import importlib.metadata
 import json
+import platform
 import subprocess
 from pathlib import Path
 from typing import Any
@@ -61,6 +63,27 @@ def git_revision(path: str | None = None) -> dict[str, Any]:
     return {"revision": revision, "dirty": "unknown" if status is None else bool(status)}
 
 
+@functools.lru_cache(maxsize=1)
+def machine() -> dict[str, str]:
+    """
+    The machine a run was trained on. Runs of one seed repeat bit for bit on machines whose torch dispatches to the
+    same CPU kernels; on others the last bits of a result can differ, which can flip a near-tied greedy action.
+
+    :return: ``{"cpu": model name, "torch_cpu_capability": e.g. "AVX2", "platform": OS and architecture}``
+    """
+    import torch as th
+
+    cpu = platform.processor() or "unknown"
+    with contextlib.suppress(OSError):
+        names = [
+            line.split(":", 1)[1].strip()
+            for line in Path("/proc/cpuinfo").read_text().splitlines()
+            if line.startswith("model name")
+        ]
+        cpu = names[0] if names else cpu
+    return {"cpu": cpu, "torch_cpu_capability": th.backends.cpu.get_cpu_capability(), "platform": platform.platform()}
+
+
 def run_metadata(config: dict[str, Any] | None = None, seed: int | None = None) -> dict[str, Any]:
     """
     :param config: the run's resolved configuration (plain data)
@@ -72,6 +95,7 @@ def run_metadata(config: dict[str, Any] | None = None, seed: int | None = None) 
         "seed": seed,
         "versions": dict(package_versions()),
         "git": dict(git_revision()),
+        "machine": dict(machine()),
     }
 
 
