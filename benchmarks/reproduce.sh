@@ -534,6 +534,13 @@ bitflip8_b5000() {
     --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6
   sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-critic1e-6-b5000 \
     --hyperparams critic=td learning_rate=1e-3 critic_learning_rate=1e-6
+  # then (re-trains 50 runs, ~1 min each, into a temporary folder, checking them against the committed ones):
+  #   python benchmarks/greedy_by_distance.py --seeds $(seq 0 9) --compare $f --out $f/greedy_by_distance.md \
+  #     --setting "HPG-b5000: hpg learning_rate=1e-3" \
+  #     --setting "HAC_MC-frozen-critic-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=0" \
+  #     --setting "HAC_MC-critic1e-6-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-6" \
+  #     --setting "HAC_MC-b5000: hac critic=mc learning_rate=5e-4 critic_learning_rate=1e-5" \
+  #     --setting "HAHC_MC-b5000: hahc critic=mc learning_rate=1e-3 critic_learning_rate=1e-7"
 }
 
 # The reference row: SB3's DQN + HerReplayBuffer under the same protocol and budgets (benchmarks/dqn_her.py).

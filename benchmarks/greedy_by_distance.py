@@ -1,0 +1,253 @@
+"""Greedy return on bit flipping by the goal's distance from the start, over training (an analysis run, not a test).
+
+Bit flipping's start is all zeros, so a goal with ``d`` ones needs ``d`` flips (the all-zero goal needs two) and the
+greedy policy's return on it is ``k + 1 - d`` or 0. Every ``--probe-every`` batches this script rolls the greedy
+policy out on all ``2^k`` goals at once (the env is deterministic, so this is the exact expected greedy return, not
+a sample) and prints the mean return and success rate per distance. It also takes the greedy action of every (state,
+goal) pair of the optimal paths from the start (the state's ones are a strict subset of the goal's; ``k <= 10``: the
+pairs are enumerated) and prints, per distance, the share of pairs whose action flips one of the missing bits: the
+greedy policy reaches a goal ``d`` flips away in ``d`` flips exactly when it is right on the ``d`` pairs of its
+path. The probe draws no random numbers, so on one machine a run is the same run as the sweep's with its config and
+seed; with ``--compare`` the script checks that its ``results`` array equals the committed run's of the same hash
+and, where the committed run was made on another CPU, says at how many evaluations they differ.
+
+What it shows: an actor whose advantage is the one-step ``r + V(s') - V(s)`` with a critic near zero (HAC and HAHC
+at the small critic rates of ``bitflip8_b5000``) is credited only for the action that reaches a relabelled goal, so
+its greedy policy for goals two or more flips away is whatever the network generalises from one flip away; HPG's
+per-decision return credits every action before the goal.
+
+Usage (benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md, 50 runs of about a minute)::
+
+    python benchmarks/greedy_by_distance.py --seeds 0 1 2 3 4 5 6 7 8 9 \\
+        --compare benchmarks/results/definitive/bitflip8-b5000 \\
+        --out benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md \\
+        --setting "HPG-b5000: hpg learning_rate=1e-3" \\
+        --setting "HAC_MC-frozen-critic-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=0" \\
+        --setting "HAC_MC-critic1e-6-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-6" \\
+        --setting "HAC_MC-b5000: hac critic=mc learning_rate=5e-4 critic_learning_rate=1e-5" \\
+        --setting "HAHC_MC-b5000: hahc critic=mc learning_rate=1e-3 critic_learning_rate=1e-7"
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+from itertools import product
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+
+from sb3_hindsight.experiments import runner
+from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
+
+
+def goal_distances(goals: np.ndarray) -> np.ndarray:
+    """Flips from the all-zero start to each goal: its number of ones, and 2 for the all-zero goal."""
+    ones = goals.sum(axis=1).astype(int)
+    return np.where(ones == 0, 2, ones)
+
+
+class GreedyByDistanceProbe(BaseCallback):
+    """Every ``probe_every`` batches, the greedy return of the model on every goal of a bit-flipping env."""
+
+    def __init__(self, env_id: str, probe_every: int) -> None:
+        super().__init__()
+        self.envs = None
+        self.env_id = env_id
+        self.probe_every = probe_every
+        self.batches: list[int] = []
+        self.returns: list[np.ndarray] = []
+        self.correct: list[np.ndarray] = []
+
+    def _init_callback(self) -> None:
+        n_bits = gym.make(self.env_id).unwrapped.n_bits
+        self.goals = np.array(list(product([0.0, 1.0], repeat=n_bits)), dtype=np.float32)
+        self.envs = [gym.make(self.env_id).unwrapped for _ in self.goals]
+        # the (state, goal) pairs of the optimal paths from the start: the goal has a one wherever the state has one
+        states, goals = np.repeat(self.goals, len(self.goals), axis=0), np.tile(self.goals, (len(self.goals), 1))
+        on_path = (states <= goals).all(axis=1) & (states != goals).any(axis=1)
+        self.pair_states, self.pair_goals = states[on_path], goals[on_path]
+        self.pair_distances = (self.pair_states != self.pair_goals).sum(axis=1)
+        self._probe()
+
+    def _on_rollout_start(self) -> None:
+        n_updates = self.model._n_updates  # batches trained so far
+        if n_updates % self.probe_every == 0 and n_updates != self.batches[-1]:
+            self._probe()
+
+    def _on_training_end(self) -> None:
+        if self.batches[-1] != self.model._n_updates:
+            self._probe()
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _probe(self) -> None:
+        observations = []
+        for env, goal in zip(self.envs, self.goals, strict=True):
+            env.reset()
+            env.goal = goal.copy()  # the probe sets each goal; reset's draw from the env's own generator is discarded
+            observations.append(env._get_obs())
+        returns = np.zeros(len(self.goals))
+        running = np.ones(len(self.goals), dtype=bool)
+        while running.any():
+            batch = {key: np.stack([obs[key] for obs in observations]) for key in observations[0]}
+            actions, _ = self.model.predict(batch, deterministic=True)
+            for i in np.flatnonzero(running):
+                observations[i], reward, terminated, truncated, _ = self.envs[i].step(int(actions[i]))
+                returns[i] += reward
+                running[i] = not (terminated or truncated)
+        pairs = {"observation": self.pair_states, "achieved_goal": self.pair_states, "desired_goal": self.pair_goals}
+        actions, _ = self.model.predict(pairs, deterministic=True)
+        rows = np.arange(len(actions))
+        self.batches.append(int(self.model._n_updates))
+        self.returns.append(returns)
+        self.correct.append(self.pair_states[rows, actions] != self.pair_goals[rows, actions])
+
+
+def probing_builder(probe: GreedyByDistanceProbe, build_model: Any = runner.build_model) -> Any:
+    """``runner.build_model`` whose models run ``probe`` beside the runner's callbacks."""
+
+    def build(*args: Any, **kwargs: Any) -> Any:
+        model = build_model(*args, **kwargs)
+        learn = model.learn
+        model.learn = lambda *, callback, **learn_kwargs: learn(callback=CallbackList([callback, probe]), **learn_kwargs)
+        return model
+
+    return build
+
+
+def distance_tables(probe: GreedyByDistanceProbe, n_rows: int) -> list[str]:
+    """
+    Two markdown tables at ``n_rows`` evenly spread probes: the greedy return / success rate per goal distance from
+    the start, and the share of the optimal paths' (state, goal) pairs per distance whose greedy action is right.
+    """
+    goal_distance = goal_distances(probe.goals)
+    goal_columns, pair_columns = np.unique(goal_distance), np.unique(probe.pair_distances)
+    returns_lines = [
+        "| batch | mean | " + " | ".join(f"d={d} (n={int((goal_distance == d).sum())})" for d in goal_columns) + " |",
+        "|---|---|" + "---|" * len(goal_columns),
+    ]
+    correct_lines = [
+        "| batch | all | " + " | ".join(f"d={d}" for d in pair_columns) + " |",
+        "|---|---|" + "---|" * len(pair_columns),
+    ]
+    for index in np.unique(np.linspace(0, len(probe.batches) - 1, n_rows).round().astype(int)):
+        returns, correct, batch = probe.returns[index], probe.correct[index], probe.batches[index]
+        cells = [
+            f"{returns[goal_distance == d].mean():.2f} / {(returns[goal_distance == d] > 0).mean():.0%}" for d in goal_columns
+        ]
+        returns_lines.append(f"| {batch} | {returns.mean():.2f} | " + " | ".join(cells) + " |")
+        cells = [f"{correct[probe.pair_distances == d].mean():.1%}" for d in pair_columns]
+        correct_lines.append(f"| {batch} | {correct.mean():.1%} | " + " | ".join(cells) + " |")
+    return [
+        "Greedy return / goals reached, from the start, per goal distance:",
+        "",
+        *returns_lines,
+        "",
+        "Greedy action right (flips a bit the goal has and the state lacks), per (state, goal) distance:",
+        "",
+        *correct_lines,
+    ]
+
+
+def summary_table(probes: dict[str, list[GreedyByDistanceProbe]], windows: list[tuple[int, int]]) -> list[str]:
+    """Markdown rows: per setting and batch window, the seeds' mean share of right greedy actions per distance."""
+    first = next(iter(probes.values()))[0]
+    columns = np.unique(first.pair_distances)
+    lines = [
+        "| setting | batches | mean return | all | " + " | ".join(f"d={d}" for d in columns) + " |",
+        "|---|---|---|---|" + "---|" * len(columns),
+    ]
+    for label, runs in probes.items():
+        for low, high in windows:
+            chosen = [[i for i, batch in enumerate(run.batches) if low <= batch <= high] for run in runs]
+            returns = np.mean([np.mean([run.returns[i].mean() for i in idx]) for run, idx in zip(runs, chosen, strict=True)])
+            correct = np.array(
+                [np.mean([run.correct[i] for i in idx], axis=0) for run, idx in zip(runs, chosen, strict=True)]
+            )  # [seeds, pairs]
+            cells = [f"{correct[:, first.pair_distances == d].mean():.1%}" for d in columns]
+            lines.append(f"| {label} | {low}-{high} | {returns:.2f} | {correct.mean():.1%} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--env", default="sb3_hindsight/BitFlipping8-v0")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0])
+    parser.add_argument("--n-batches", type=int, default=5000)
+    parser.add_argument("--eval-freq", type=int, default=50)
+    parser.add_argument("--probe-every", type=int, default=100, help="batches between two probes")
+    parser.add_argument("--rows", type=int, default=11, help="probes shown per table")
+    parser.add_argument("--setting", action="append", required=True, help='"label: algo key=value key=value ..."')
+    parser.add_argument("--compare", type=Path, help="results folder whose runs of the same hash these must equal")
+    parser.add_argument(
+        "--windows", nargs="+", default=["500-1500", "3750-5000"], help="batch windows of the summary (first-last)"
+    )
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args()
+
+    windows = [tuple(int(batch) for batch in window.split("-")) for window in args.windows]
+    lines = []
+    probes: dict[str, list[GreedyByDistanceProbe]] = {}
+    for setting in args.setting:
+        label, _, items = setting.partition(":")
+        label = label.strip()
+        algo, *hyperparams = items.split()
+        probes[label] = []
+        for seed in args.seeds:
+            config = resolve_run_config(
+                algo,
+                args.env,
+                seed=seed,
+                hyperparams=parse_hyperparams(hyperparams),
+                n_batches=args.n_batches,
+                eval_freq=args.eval_freq,
+                label=label,
+            )
+            probe = GreedyByDistanceProbe(args.env, args.probe_every)
+            probes[label].append(probe)
+            runner.build_model = probing_builder(probe)
+            with tempfile.TemporaryDirectory() as folder:
+                summary = runner.train_into(config, folder)
+                results = np.load(Path(folder) / "evaluations.npz")["results"]
+            note = ""
+            committed = runner.run_dir_for(config, args.compare) / "evaluations.npz" if args.compare else None
+            if committed is not None and committed.exists():
+                committed_results = np.load(committed)["results"]
+                differ = np.flatnonzero((committed_results != results).any(axis=1))
+                note = f"; repeats `{committed.parent.name}` bit for bit"
+                if len(differ):  # the committed run was made on a CPU whose kernels round differently
+                    note = (
+                        f"; differs from `{committed.parent.name}` at {len(differ)} of {len(results)} evaluations, the "
+                        f"first {differ[0]} (average performance {committed_results.mean():.3f} there)"
+                    )
+            block = [
+                f"**{label}**, seed {seed} (`{algo} {' '.join(hyperparams)}`): average performance "
+                f"{summary['average_performance']:.3f}{note}",
+                "",
+                *distance_tables(probe, args.rows),
+                "",
+            ]
+            lines += block
+            print("\n".join(block), flush=True)
+    header = [
+        f"{args.env}, {args.n_batches} batches, seeds {' '.join(map(str, args.seeds))}: the greedy policy per distance d",
+        f"to the goal, every {args.probe_every} batches, over all goals and the optimal paths' (state, goal) pairs at once.",
+        "Written by `benchmarks/greedy_by_distance.py` (its docstring has the command).",
+        "",
+        "Share of right greedy actions per (state, goal) distance, mean over the seeds and the probes of each window:",
+        "",
+        *summary_table(probes, windows),
+        "",
+    ]
+    print("\n".join(header), flush=True)
+    if args.out:
+        args.out.write_text("\n".join(header + lines))
+
+
+if __name__ == "__main__":
+    main()
