@@ -51,11 +51,19 @@ def goal_distances(goals: np.ndarray) -> np.ndarray:
 
 
 class GreedyByDistanceProbe(BaseCallback):
-    """Every ``probe_every`` batches, the greedy return of the model on every goal of a bit-flipping env."""
+    """
+    Every ``probe_every`` batches (and at the start and the end), the model's greedy return on every goal of a
+    bit-flipping env and whether its greedy action is right on every (state, goal) pair of the optimal paths.
+
+    :param env_id: a bit-flipping env id, ``k <= 10`` bits.
+    :param probe_every: batches between two probes.
+    """
+
+    #: the pairs are enumerated: 3^k - 2^k of them
+    max_bits = 10
 
     def __init__(self, env_id: str, probe_every: int) -> None:
         super().__init__()
-        self.envs = None
         self.env_id = env_id
         self.probe_every = probe_every
         self.batches: list[int] = []
@@ -64,6 +72,8 @@ class GreedyByDistanceProbe(BaseCallback):
 
     def _init_callback(self) -> None:
         n_bits = gym.make(self.env_id).unwrapped.n_bits
+        if n_bits > self.max_bits:
+            raise ValueError(f"{self.env_id} has {n_bits} bits; the probe enumerates 3^k pairs, so k <= {self.max_bits}.")
         self.goals = np.array(list(product([0.0, 1.0], repeat=n_bits)), dtype=np.float32)
         self.envs = [gym.make(self.env_id).unwrapped for _ in self.goals]
         # the (state, goal) pairs of the optimal paths from the start: the goal has a one wherever the state has one

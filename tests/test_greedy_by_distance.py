@@ -74,3 +74,9 @@ def test_policy_that_always_flips_bit_zero(script):
     cells = [cell.strip() for cell in script.summary_table({"bit 0": [probe]}, [(0, 0)])[-1].strip("|").split("|")]
     # one of the 8 missing bits at d=1 is bit 0; at d=8 (from 00000000) bit 0 is always missing
     assert cells[:3] == ["bit 0", "0-0", "0.06"] and cells[4] == "12.5%" and cells[-1] == "100.0%"
+
+
+def test_probe_refuses_too_many_bits(script):
+    probe = script.GreedyByDistanceProbe("sb3_hindsight/BitFlipping16-v0", probe_every=10)
+    with pytest.raises(ValueError, match="k <= 10"):
+        probe.init_callback(FixedPolicy(first_missing_bit))
