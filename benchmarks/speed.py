@@ -39,6 +39,7 @@ import sb3_hindsight
 from sb3_hindsight.common.episode_buffer import HindsightData
 from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.evaluation import evaluate_greedy
+from sb3_hindsight.experiments.metadata import machine as run_machine
 from sb3_hindsight.experiments.metadata import package_versions
 
 NET = {"net_arch": [256, 256]}
@@ -269,15 +270,11 @@ def median_run(repeats: int, n_envs: int) -> dict[str, Any]:
 
 
 def machine() -> dict[str, Any]:
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
-    except (OSError, StopIteration):
-        cpu = platform.processor()
+    """The result files' machine description, with what a timing also depends on."""
     return {
-        "cpu": cpu,
+        **run_machine(),
         "cores": os.cpu_count(),
         "torch_threads": th.get_num_threads(),
-        "platform": platform.platform(),
         "python": platform.python_version(),
         "versions": package_versions(),
     }
