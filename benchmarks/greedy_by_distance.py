@@ -7,9 +7,13 @@ a sample) and prints the mean return and success rate per distance. It also take
 goal) pair of the optimal paths from the start (the state's ones are a strict subset of the goal's; ``k <= 10``: the
 pairs are enumerated) and prints, per distance, the share of pairs whose action flips one of the missing bits: the
 greedy policy reaches a goal ``d`` flips away in ``d`` flips exactly when it is right on the ``d`` pairs of its
-path. The probe draws no random numbers, so on one machine a run is the same run as the sweep's with its config and
-seed; with ``--compare`` the script checks that its ``results`` array equals the committed run's of the same hash
-and, where the committed run was made on another CPU, says at how many evaluations they differ.
+path. With ``--critic`` it also asks the critic (HAC, HAHC_MC: a state-value critic of state, goal and time step)
+for the one-step advantage ``r + V(s', g, t + 1) - V(s, g, t)`` of every action at every pair, at the time step the
+optimal path reaches the state, and prints per distance the share of pairs whose best advantage is a right action's:
+where it is not, the critic's advantages favour an action that leads away from the goal. The probe draws no random
+numbers, so on one machine a run is the same run as the sweep's with its config and seed; with ``--compare`` the
+script checks that its ``results`` array equals the committed run's of the same hash and, where the committed run
+was made on another CPU, says at how many evaluations they differ.
 
 What it shows: an actor whose advantage is the one-step ``r + V(s') - V(s)`` with a critic near zero (HAC and HAHC
 at the small critic rates of ``bitflip8_b5000``) is credited only for the action that reaches a relabelled goal, so
@@ -26,6 +30,15 @@ Usage (benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md, 50 ru
         --setting "HAC_MC-critic1e-6-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-6" \\
         --setting "HAC_MC-b5000: hac critic=mc learning_rate=5e-4 critic_learning_rate=1e-5" \\
         --setting "HAHC_MC-b5000: hahc critic=mc learning_rate=1e-3 critic_learning_rate=1e-7"
+
+and the critic's advantages (benchmarks/results/definitive/bitflip8-b5000/critic_by_distance.md)::
+
+    python benchmarks/greedy_by_distance.py --critic --seeds 0 1 2 \\
+        --compare benchmarks/results/definitive/bitflip8-b5000 \\
+        --out benchmarks/results/definitive/bitflip8-b5000/critic_by_distance.md \\
+        --setting "HAC_MC-frozen-critic-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=0" \\
+        --setting "HAC_MC-critic1e-6-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-6" \\
+        --setting "HAC_MC-b5000: hac critic=mc learning_rate=5e-4 critic_learning_rate=1e-5"
 """
 
 from __future__ import annotations
@@ -38,10 +51,36 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
 from sb3_hindsight.experiments import runner
 from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
+
+
+def critic_state_values(policy: Any, states: np.ndarray, goals: np.ndarray, time_steps: np.ndarray) -> np.ndarray:
+    """
+    ``V(s, g, t)`` of a state-value critic for each row, ``t`` the 1-based time step the critic sees.
+
+    :param policy: a goal-conditioned policy with a critic (``policy.critic.forward_goals``).
+    :param states: ``[N, k]``; the state is also the achieved goal.
+    :param goals: ``[N, k]``.
+    :param time_steps: ``[N]`` ints.
+    :return: ``[N]``.
+    """
+    values = np.empty(len(states), dtype=np.float32)
+    for time_step in np.unique(time_steps):
+        rows = time_steps == time_step
+        state, goal = th.as_tensor(states[rows]).unsqueeze(1), th.as_tensor(goals[rows]).unsqueeze(1)  # [n, 1, k]
+        obs = {"observation": state, "achieved_goal": state, "desired_goal": goal}
+        with th.no_grad():
+            out = policy.critic.forward_goals(
+                policy.preprocess(obs), goal, th.tensor([float(time_step) * policy.time_scale], dtype=th.float32)
+            )  # [n, 1, 1, n_outputs]
+        if out.shape[-1] != 1:
+            raise ValueError(f"--critic needs a state-value critic (HAC, HAHC_MC); this one has {out.shape[-1]} outputs.")
+        values[rows] = out[:, 0, 0, 0].numpy()
+    return values
 
 
 def goal_distances(goals: np.ndarray) -> np.ndarray:
@@ -57,18 +96,21 @@ class GreedyByDistanceProbe(BaseCallback):
 
     :param env_id: a bit-flipping env id, ``k <= 10`` bits.
     :param probe_every: batches between two probes.
+    :param critic: also record, per pair, whether the critic's best one-step advantage is a right action's.
     """
 
     #: the pairs are enumerated: 3^k - 2^k of them
     max_bits = 10
 
-    def __init__(self, env_id: str, probe_every: int) -> None:
+    def __init__(self, env_id: str, probe_every: int, critic: bool = False) -> None:
         super().__init__()
         self.env_id = env_id
         self.probe_every = probe_every
+        self.critic = critic
         self.batches: list[int] = []
         self.returns: list[np.ndarray] = []
         self.correct: list[np.ndarray] = []
+        self.critic_right: list[np.ndarray] = []
 
     def _init_callback(self) -> None:
         n_bits = gym.make(self.env_id).unwrapped.n_bits
@@ -81,6 +123,8 @@ class GreedyByDistanceProbe(BaseCallback):
         on_path = (states <= goals).all(axis=1) & (states != goals).any(axis=1)
         self.pair_states, self.pair_goals = states[on_path], goals[on_path]
         self.pair_distances = (self.pair_states != self.pair_goals).sum(axis=1)
+        if self.critic and getattr(self.model.policy, "critic", None) is None:
+            raise ValueError("--critic needs a model with a critic (HAC or HAHC).")
         self._probe()
 
     def _on_rollout_start(self) -> None:
@@ -116,6 +160,29 @@ class GreedyByDistanceProbe(BaseCallback):
         self.batches.append(int(self.model._n_updates))
         self.returns.append(returns)
         self.correct.append(self.pair_states[rows, actions] != self.pair_goals[rows, actions])
+        if self.critic:
+            self.critic_right.append(self._critic_ranks_a_right_action_first())
+
+    def _critic_ranks_a_right_action_first(self) -> np.ndarray:
+        """
+        ``[pairs]``: whether the best of the critic's ``r + V(s', g, t + 1) - V(s, g, t)`` over the actions is a
+        right action's (strictly above every wrong action's). A state with ``j`` ones is ``s_j`` of its optimal path,
+        so the critic sees time step ``j + 1`` and the action is the episode's ``(j + 1)``-th.
+        """
+        states, goals, env = self.pair_states, self.pair_goals, self.envs[0]
+        n_pairs, n_bits = states.shape
+        next_states = np.abs(states[:, None, :] - np.eye(n_bits, dtype=np.float32))  # [pairs, actions, k]
+        pair_goals = np.repeat(goals[:, None, :], n_bits, axis=1)
+        actions_taken = np.repeat(states.sum(axis=1).astype(int)[:, None] + 1, n_bits, axis=1)
+        info = {"time_step": actions_taken}
+        rewards = env.compute_reward(next_states, pair_goals, info)
+        ended = env.compute_terminated(next_states, pair_goals, info) | env.compute_truncated(next_states, pair_goals, info)
+        flat = (next_states.reshape(-1, n_bits), pair_goals.reshape(-1, n_bits), actions_taken.reshape(-1) + 1)
+        next_values = critic_state_values(self.model.policy, *flat).reshape(n_pairs, n_bits)
+        values = critic_state_values(self.model.policy, states, goals, actions_taken[:, 0])
+        advantages = rewards + np.where(ended, 0.0, next_values) - values[:, None]
+        right = (goals > 0.5) & (states < 0.5)
+        return np.where(right, advantages, -np.inf).max(axis=1) > np.where(right, -np.inf, advantages).max(axis=1)
 
 
 def probing_builder(probe: GreedyByDistanceProbe, build_model: Any = runner.build_model) -> Any:
@@ -132,8 +199,9 @@ def probing_builder(probe: GreedyByDistanceProbe, build_model: Any = runner.buil
 
 def distance_tables(probe: GreedyByDistanceProbe, n_rows: int) -> list[str]:
     """
-    Two markdown tables at ``n_rows`` evenly spread probes: the greedy return / success rate per goal distance from
-    the start, and the share of the optimal paths' (state, goal) pairs per distance whose greedy action is right.
+    Markdown tables at ``n_rows`` evenly spread probes: the greedy return / success rate per goal distance from the
+    start, the share of the optimal paths' (state, goal) pairs per distance whose greedy action is right and, for a
+    probe with ``critic``, the share whose best critic advantage is a right action's.
     """
     goal_distance = goal_distances(probe.goals)
     goal_columns, pair_columns = np.unique(goal_distance), np.unique(probe.pair_distances)
@@ -141,19 +209,22 @@ def distance_tables(probe: GreedyByDistanceProbe, n_rows: int) -> list[str]:
         "| batch | mean | " + " | ".join(f"d={d} (n={int((goal_distance == d).sum())})" for d in goal_columns) + " |",
         "|---|---|" + "---|" * len(goal_columns),
     ]
-    correct_lines = [
+    pair_header = [
         "| batch | all | " + " | ".join(f"d={d}" for d in pair_columns) + " |",
         "|---|---|" + "---|" * len(pair_columns),
     ]
+    correct_lines, critic_lines = list(pair_header), list(pair_header)
     for index in np.unique(np.linspace(0, len(probe.batches) - 1, n_rows).round().astype(int)):
-        returns, correct, batch = probe.returns[index], probe.correct[index], probe.batches[index]
+        returns, batch = probe.returns[index], probe.batches[index]
         cells = [
             f"{returns[goal_distance == d].mean():.2f} / {(returns[goal_distance == d] > 0).mean():.0%}" for d in goal_columns
         ]
         returns_lines.append(f"| {batch} | {returns.mean():.2f} | " + " | ".join(cells) + " |")
-        cells = [f"{correct[probe.pair_distances == d].mean():.1%}" for d in pair_columns]
-        correct_lines.append(f"| {batch} | {correct.mean():.1%} | " + " | ".join(cells) + " |")
-    return [
+        for lines, shares in ((correct_lines, probe.correct), (critic_lines, probe.critic_right)):
+            if shares:
+                cells = [f"{shares[index][probe.pair_distances == d].mean():.1%}" for d in pair_columns]
+                lines.append(f"| {batch} | {shares[index].mean():.1%} | " + " | ".join(cells) + " |")
+    tables = [
         "Greedy return / goals reached, from the start, per goal distance:",
         "",
         *returns_lines,
@@ -162,10 +233,23 @@ def distance_tables(probe: GreedyByDistanceProbe, n_rows: int) -> list[str]:
         "",
         *correct_lines,
     ]
+    if probe.critic_right:
+        tables += [
+            "",
+            "The critic's best one-step advantage is a right action's, per (state, goal) distance:",
+            "",
+            *critic_lines,
+        ]
+    return tables
 
 
-def summary_table(probes: dict[str, list[GreedyByDistanceProbe]], windows: list[tuple[int, int]]) -> list[str]:
-    """Markdown rows: per setting and batch window, the seeds' mean share of right greedy actions per distance."""
+def summary_table(
+    probes: dict[str, list[GreedyByDistanceProbe]], windows: list[tuple[int, int]], shares: str = "correct"
+) -> list[str]:
+    """
+    Markdown rows: per setting and batch window, the seeds' mean of a per-pair share (the probes' ``correct``, or
+    ``critic_right``) per distance.
+    """
     first = next(iter(probes.values()))[0]
     columns = np.unique(first.pair_distances)
     lines = [
@@ -176,11 +260,11 @@ def summary_table(probes: dict[str, list[GreedyByDistanceProbe]], windows: list[
         for low, high in windows:
             chosen = [[i for i, batch in enumerate(run.batches) if low <= batch <= high] for run in runs]
             returns = np.mean([np.mean([run.returns[i].mean() for i in idx]) for run, idx in zip(runs, chosen, strict=True)])
-            correct = np.array(
-                [np.mean([run.correct[i] for i in idx], axis=0) for run, idx in zip(runs, chosen, strict=True)]
+            share = np.array(
+                [np.mean([getattr(run, shares)[i] for i in idx], axis=0) for run, idx in zip(runs, chosen, strict=True)]
             )  # [seeds, pairs]
-            cells = [f"{correct[:, first.pair_distances == d].mean():.1%}" for d in columns]
-            lines.append(f"| {label} | {low}-{high} | {returns:.2f} | {correct.mean():.1%} | " + " | ".join(cells) + " |")
+            cells = [f"{share[:, first.pair_distances == d].mean():.1%}" for d in columns]
+            lines.append(f"| {label} | {low}-{high} | {returns:.2f} | {share.mean():.1%} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -197,6 +281,7 @@ def main() -> None:
     parser.add_argument(
         "--windows", nargs="+", default=["500-1500", "3750-5000"], help="batch windows of the summary (first-last)"
     )
+    parser.add_argument("--critic", action="store_true", help="also probe the critic's one-step advantages")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
 
@@ -218,7 +303,7 @@ def main() -> None:
                 eval_freq=args.eval_freq,
                 label=label,
             )
-            probe = GreedyByDistanceProbe(args.env, args.probe_every)
+            probe = GreedyByDistanceProbe(args.env, args.probe_every, critic=args.critic)
             probes[label].append(probe)
             runner.build_model = probing_builder(probe)
             with tempfile.TemporaryDirectory() as folder:
@@ -254,6 +339,14 @@ def main() -> None:
         *summary_table(probes, windows),
         "",
     ]
+    if args.critic:
+        header += [
+            "Share of pairs whose best one-step critic advantage `r + V(s', g, t + 1) - V(s, g, t)` is a right action's,",
+            "mean over the seeds and the probes of each window:",
+            "",
+            *summary_table(probes, windows, shares="critic_right"),
+            "",
+        ]
     print("\n".join(header), flush=True)
     if args.out:
         args.out.write_text("\n".join(header + lines))
