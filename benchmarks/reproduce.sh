@@ -541,6 +541,11 @@ bitflip8_b5000() {
   #     --setting "HAC_MC-critic1e-6-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-6" \
   #     --setting "HAC_MC-b5000: hac critic=mc learning_rate=5e-4 critic_learning_rate=1e-5" \
   #     --setting "HAHC_MC-b5000: hahc critic=mc learning_rate=1e-3 critic_learning_rate=1e-7"
+  # and, with the critic's one-step advantages (9 runs):
+  #   python benchmarks/greedy_by_distance.py --critic --seeds 0 1 2 --compare $f --out $f/critic_by_distance.md \
+  #     --setting "HAC_MC-frozen-critic-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=0" \
+  #     --setting "HAC_MC-critic1e-6-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-6" \
+  #     --setting "HAC_MC-b5000: hac critic=mc learning_rate=5e-4 critic_learning_rate=1e-5"
 }
 
 # The reference row: SB3's DQN + HerReplayBuffer under the same protocol and budgets (benchmarks/dqn_her.py).
