@@ -18,7 +18,9 @@ was made on another CPU, says at how many evaluations they differ.
 What it shows: an actor whose advantage is the one-step ``r + V(s') - V(s)`` with a critic near zero (HAC and HAHC
 at the small critic rates of ``bitflip8_b5000``) is credited only for the action that reaches a relabelled goal, so
 its greedy policy for goals two or more flips away is whatever the network generalises from one flip away; HPG's
-per-decision return credits every action before the goal.
+per-decision return credits every action before the goal. With ``--critic``: the critics of those runs (1e-5, 1e-6)
+rank the actions two or more flips from a goal as a goal-blind critic would, and faster ones (1e-4, 1e-3) rank them
+backwards, HAC's too (RESULTS.md, "What the learned critics rank").
 
 Usage (benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md, 50 runs of about a minute)::
 
