@@ -173,7 +173,7 @@ search_actor_critics() {
   # Ordinary importance sampling for the Monte-Carlo critic's targets (weighted_critic_targets=False), at 1e-3
   sweep --algo hahc --env $env --runs "$runs" -f $f --label HAHC_MC-ordinary --hyperparams critic=mc \
     weighted_critic_targets=False learning_rate=1e-3 --grid critic_learning_rate=1e-3,1e-4,1e-5,1e-6
-  # then, what the critics rank (re-trains 30 runs, 1-4 min each, into a temporary folder):
+  # then, what the critics rank (re-trains 36 runs, 1-4 min each, into a temporary folder):
   #   python benchmarks/greedy_by_distance.py --critic --seeds 0 1 2 --n-batches 2000 --eval-freq 20 \
   #     --windows 0-1000 1000-2000 --out $f/critic_by_distance.md \
   #     --setting "HAHC_MC-critic1e-5: hahc critic=mc learning_rate=1e-3 critic_learning_rate=1e-5" \
@@ -190,6 +190,10 @@ search_actor_critics() {
   #     --setting "HAHC_MC-first-critic1e-4: hahc critic=mc correct_first_action=True learning_rate=1e-3 critic_learning_rate=1e-4" \
   #     --setting "HAHC_MC-ordinary-first-critic1e-4: hahc critic=mc weighted_critic_targets=False correct_first_action=True learning_rate=1e-3 critic_learning_rate=1e-4" \
   #     --setting "HAHC_MC-ordinary-first-timescale-critic1e-4: hahc critic=mc weighted_critic_targets=False correct_first_action=True learning_rate=1e-3 critic_learning_rate=1e-4 policy_kwargs=dict(time_scale=1/9)"
+  #   python benchmarks/greedy_by_distance.py --critic --seeds 0 1 2 --n-batches 2000 --eval-freq 20 \
+  #     --windows 0-1000 1000-2000 --out $f/critic_by_distance_time_input.md \
+  #     --setting "HAC_MC-notime-critic1e-4: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-4 policy_kwargs=dict(time_scale=0)" \
+  #     --setting "HAC_MC-timescale-critic1e-4: hac critic=mc learning_rate=1e-3 critic_learning_rate=1e-4 policy_kwargs=dict(time_scale=1/9)"
 }
 
 # Empty room: the rates of the variants with a value network of their own (bit flipping 8's do not transfer).
