@@ -69,10 +69,12 @@ class PrintedEq310HAHC(HAHC):
         critic_out: th.Tensor,
         rewards: th.Tensor,
         alive: th.Tensor,
+        bootstrap: th.Tensor | None,
         log_probs: th.Tensor,
         probs: th.Tensor | None,
     ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         assert self.critic == "mc", "eq. 3.10 is the Monte-Carlo critic's"
+        assert bootstrap is None, "eq. 3.10 as printed has no bootstrap: run it with bootstrap_cut_short=False"
         targets = printed_eq310_targets(log_probs, log_probs[:, -1], data.action_mask, rewards, alive)
         return critic_out[:, :, :-1, 0], targets, alive
 

@@ -175,6 +175,7 @@ def goal_scaling(quick: bool) -> list[dict[str, Any]]:
                 goals=th.as_tensor(goals),
                 goal_rewards=th.as_tensor(rng.integers(0, 2, size=(batch_size, n_goals, horizon)).astype(np.float32)),
                 goal_alive=th.ones(batch_size, n_goals, horizon, dtype=th.bool),
+                goal_bootstrap=th.zeros(batch_size, n_goals, horizon, dtype=th.bool),
             )
             repeats = 5 if quick else 15
             update = time_call(lambda data=data: model._update(data), repeats)

@@ -82,17 +82,23 @@ def surrogate_loss(log_probs, terms, mask):
     return -total / np.shape(terms)[0]
 
 
-def relabel_episode(achieved_goals, goal, length, reward_fn, terminated_fn):
-    """Rewards and alive flags of one episode relabelled with ``goal``, one call per step."""
-    rewards, alive = [], []
+def relabel_episode(achieved_goals, goal, length, reward_fn, terminated_fn, ended_at_own_goal=False):
+    """
+    Rewards, alive flags and bootstrap flags of one episode relabelled with ``goal``, one call per step.
+
+    ``ended_at_own_goal``: the env terminated the episode because it reached the goal it pursued; if ``goal`` is
+    still unachieved at the last action, the relabelled episode was cut short there (bootstrap flag).
+    """
+    rewards, alive, bootstrap = [], [], []
     ended = False
     for t in range(length):
         info = {"time_step": t + 1}
         alive.append(not ended)
         rewards.append(0.0 if ended else float(reward_fn(achieved_goals[t + 1], goal, info)))
-        if not ended and terminated_fn(achieved_goals[t + 1], goal, info):
-            ended = True
-    return rewards, alive
+        achieved_now = not ended and bool(terminated_fn(achieved_goals[t + 1], goal, info))
+        bootstrap.append(ended_at_own_goal and t == length - 1 and not ended and not achieved_now)
+        ended = ended or achieved_now
+    return rewards, alive, bootstrap
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -105,14 +111,16 @@ def weighted_per_decision_weight(log_probs, original_log_probs, lengths, i, g, t
     return own / total
 
 
-def next_value(values, lengths, alive, i, g, t):
-    """V(s_{t+1}) if the relabelled episode goes on after a_t, else 0."""
+def next_value(values, lengths, alive, i, g, t, bootstrap=None):
+    """V(s_{t+1}) if the relabelled episode goes on after a_t or its data was cut short there, else 0."""
     if t + 1 < lengths[i] and alive[i][g][t + 1]:
+        return values[i][g][t + 1]
+    if bootstrap is not None and bootstrap[i][g][t]:
         return values[i][g][t + 1]
     return 0.0
 
 
-def hac_terms(log_probs, original_log_probs, lengths, rewards, alive, values):
+def hac_terms(log_probs, original_log_probs, lengths, rewards, alive, values, bootstrap=None):
     """HAC / HAHC actor (eq. 3.8-3.9): w(i,g,t) * (r[t] + V(s_{t+1}) - V(s_t)) for every alive (i, g, t)."""
     n_episodes, n_goals = len(lengths), len(log_probs[0])
     terms = np.zeros((n_episodes, n_goals, max(lengths)))
@@ -121,28 +129,31 @@ def hac_terms(log_probs, original_log_probs, lengths, rewards, alive, values):
             for t in range(lengths[i]):
                 if not alive[i][g][t]:
                     continue
-                advantage = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t) - values[i][g][t]
+                advantage = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t, bootstrap) - values[i][g][t]
                 terms[i, g, t] = weighted_per_decision_weight(log_probs, original_log_probs, lengths, i, g, t) * advantage
     return terms
 
 
-def td_value_targets(lengths, rewards, alive, values):
-    """TD(0) targets r[t] + V(s_{t+1}) (0 after the relabelled episode) for every alive (i, g, t)."""
+def td_value_targets(lengths, rewards, alive, values, bootstrap=None):
+    """TD(0) targets r[t] + V(s_{t+1}) (0 after the relabelled episode unless cut short) for every alive (i, g, t)."""
     n_episodes, n_goals = len(lengths), len(rewards[0])
     targets = np.zeros((n_episodes, n_goals, max(lengths)))
     for i in range(n_episodes):
         for g in range(n_goals):
             for t in range(lengths[i]):
                 if alive[i][g][t]:
-                    targets[i, g, t] = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t)
+                    targets[i, g, t] = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t, bootstrap)
     return targets
 
 
-def hindsight_value_targets(log_probs, original_log_probs, lengths, rewards, correct_first_action=False, weighted=True):
+def hindsight_value_targets(
+    log_probs, original_log_probs, lengths, rewards, correct_first_action=False, weighted=True, values=None, bootstrap=None
+):
     """
     Eq. 3.10, weighted per-decision importance sampling, 0-based: for state s_u the reward r[j] (after a_j),
     j >= u, is weighted by prod_{m=u+1}^{j} (thesis) or prod_{m=u}^{j} (correct_first_action) of the ratios,
-    divided (if weighted) by the mean of the same product over the episodes that have an action a_j.
+    divided (if weighted) by the mean of the same product over the episodes that have an action a_j. Where the
+    relabelled episode was cut short after a_j (``bootstrap``), V(s_{j+1}) joins r[j].
     """
     n_episodes, n_goals = len(lengths), len(log_probs[0])
     targets = np.zeros((n_episodes, n_goals, max(lengths)))
@@ -161,13 +172,19 @@ def hindsight_value_targets(log_probs, original_log_probs, lengths, rewards, cor
                 for j in range(u, lengths[i]):
                     others = [product(k, g, first, j) for k in range(n_episodes) if j < lengths[k]]
                     normaliser = sum(others) / len(others) if weighted else 1.0
-                    total += rewards[i][g][j] * product(i, g, first, j) / normaliser
+                    reward = rewards[i][g][j]
+                    if bootstrap is not None and bootstrap[i][g][j]:
+                        reward += values[i][g][j + 1]
+                    total += reward * product(i, g, first, j) / normaliser
                 targets[i, g, u] = total
     return targets
 
 
-def expected_sarsa_targets(lengths, rewards, alive, q_values, probs):
-    """Eq. 3.12: r[t] + sum_a pi(a|s_{t+1},g) Q(s_{t+1},a,g) (0 after the relabelled episode); q/probs by state."""
+def expected_sarsa_targets(lengths, rewards, alive, q_values, probs, bootstrap=None):
+    """
+    Eq. 3.12: r[t] + sum_a pi(a|s_{t+1},g) Q(s_{t+1},a,g) (0 after the relabelled episode unless it was cut short
+    after a_t); q/probs by state.
+    """
     n_episodes, n_goals = len(lengths), len(rewards[0])
     targets = np.zeros((n_episodes, n_goals, max(lengths)))
     for i in range(n_episodes):
@@ -175,10 +192,11 @@ def expected_sarsa_targets(lengths, rewards, alive, q_values, probs):
             for t in range(lengths[i]):
                 if not alive[i][g][t]:
                     continue
-                bootstrap = 0.0
-                if t + 1 < lengths[i] and alive[i][g][t + 1]:
-                    bootstrap = sum(p * q for p, q in zip(probs[i][g][t + 1], q_values[i][g][t + 1], strict=True))
-                targets[i, g, t] = rewards[i][g][t] + bootstrap
+                value = 0.0
+                goes_on = t + 1 < lengths[i] and alive[i][g][t + 1]
+                if goes_on or (bootstrap is not None and bootstrap[i][g][t]):
+                    value = sum(p * q for p, q in zip(probs[i][g][t + 1], q_values[i][g][t + 1], strict=True))
+                targets[i, g, t] = rewards[i][g][t] + value
     return targets
 
 

@@ -18,6 +18,8 @@ from tests import reference
 th.set_num_threads(1)
 BITS = "sb3_hindsight/BitFlipping-v0"
 SMALL = {"net_arch": [32, 32]}
+#: the thesis's rules: V = 0 after every episode's last state, and a goal set of achieved goals only
+THESIS = {"bootstrap_cut_short": False, "include_pursued_goals": False}
 SETTINGS = [
     (HAC, {"critic": "mc"}),
     (HAC, {"critic": "td"}),
@@ -27,8 +29,23 @@ SETTINGS = [
     (HAHC, {"critic": "expected_sarsa"}),
     (HAHC, {"critic": "expected_sarsa", "policy_kwargs": {"probability_floor": 1e-3}}),
     (HAC, {"critic": "td", "policy_kwargs": {"probability_floor": 1e-3}}),
+    (HAC, {"critic": "td", **THESIS}),
+    (HAHC, {"critic": "mc", **THESIS}),
+    (HAHC, {"critic": "expected_sarsa", **THESIS}),
 ]
-IDS = ["hac-mc", "hac-td", "hahc-mc", "hahc-mc-first", "hahc-mc-ordinary", "hahc-es", "hahc-es-floor", "hac-td-floor"]
+IDS = [
+    "hac-mc",
+    "hac-td",
+    "hahc-mc",
+    "hahc-mc-first",
+    "hahc-mc-ordinary",
+    "hahc-es",
+    "hahc-es-floor",
+    "hac-td-floor",
+    "hac-td-thesis",
+    "hahc-mc-thesis",
+    "hahc-es-thesis",
+]
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -52,25 +69,50 @@ def random_batch(seed: int, n_episodes: int = 4, n_goals: int = 3, horizon: int 
     return lengths, mask, log_probs, original, rewards, alive, values, q_values, probs
 
 
+def random_bootstrap(seed: int, lengths: np.ndarray, alive: np.ndarray) -> np.ndarray:
+    """Cut-short flags at the last action of about half of the relabelled episodes still alive there."""
+    rng = np.random.default_rng(seed + 100)
+    last = np.arange(alive.shape[-1])[None, None] == (lengths - 1)[:, None, None]
+    return last & alive & (rng.random(alive.shape[:2])[..., None] < 0.5)
+
+
 def t(array):
     return th.as_tensor(np.asarray(array))
 
 
+def optional(array):
+    return None if array is None else t(array)
+
+
 @pytest.mark.parametrize("seed", range(4))
-def test_hac_actor_terms_match_reference(seed):
+@pytest.mark.parametrize("cut_short", [False, True])
+def test_hac_actor_terms_match_reference(seed, cut_short):
     lengths, mask, log_probs, original, rewards, alive, values, _, _ = random_batch(seed)
+    bootstrap = random_bootstrap(seed, lengths, alive) if cut_short else None
+    assert bootstrap is None or bootstrap.any()
     weights = hindsight.hindsight_weights(t(log_probs), t(original), t(mask))
-    advantages = hindsight.td_advantages(t(rewards), t(values), t(alive))
+    advantages = hindsight.td_advantages(t(rewards), t(values), t(alive), optional(bootstrap))
     got = hindsight.hac_advantage_term(weights, advantages, t(alive)).numpy()
-    expected = reference.hac_terms(log_probs, original, lengths, rewards, alive, values)
+    expected = reference.hac_terms(log_probs, original, lengths, rewards, alive, values, bootstrap)
     np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)
 
 
+def test_cut_short_advantage_bootstraps_the_last_state():
+    # An episode that ended at the goal it pursued, relabelled with a goal it did not reach, values [4, 4.5, 5].
+    values = th.tensor([[[4.0, 4.5, 5.0]]])
+    rewards, alive = th.zeros(1, 1, 2), th.ones(1, 1, 2, dtype=th.bool)
+    bootstrap = th.tensor([[[False, True]]])
+    assert hindsight.td_advantages(rewards, values, alive).tolist() == [[[0.5, -4.5]]]
+    assert hindsight.td_advantages(rewards, values, alive, bootstrap).tolist() == [[[0.5, 0.5]]]
+
+
 @pytest.mark.parametrize("seed", range(4))
-def test_td_and_mc_value_targets_match_reference(seed):
+@pytest.mark.parametrize("cut_short", [False, True])
+def test_td_and_mc_value_targets_match_reference(seed, cut_short):
     lengths, mask, _, _, rewards, alive, values, _, _ = random_batch(seed)
-    got = hindsight.td_targets(t(rewards), t(values[..., 1:]), t(alive)).numpy()
-    np.testing.assert_allclose(got, reference.td_value_targets(lengths, rewards, alive, values), rtol=1e-12)
+    bootstrap = random_bootstrap(seed, lengths, alive) if cut_short else None
+    got = hindsight.td_targets(t(rewards), t(values[..., 1:]), t(alive), optional(bootstrap)).numpy()
+    np.testing.assert_allclose(got, reference.td_value_targets(lengths, rewards, alive, values, bootstrap), rtol=1e-12)
     original_rewards = rewards[:, 0] * mask
     got = (hindsight.returns_to_go(t(original_rewards)) * t(mask)).numpy()
     np.testing.assert_allclose(got, reference.gcpg_terms(lengths, original_rewards), rtol=1e-12)
@@ -79,18 +121,29 @@ def test_td_and_mc_value_targets_match_reference(seed):
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("correct_first_action", [False, True])
 @pytest.mark.parametrize("weighted", [True, False])
-def test_hindsight_value_targets_match_reference(seed, correct_first_action, weighted):
-    lengths, mask, log_probs, original, rewards, _, _, _, _ = random_batch(seed)
-    got = hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), t(rewards), correct_first_action, weighted)
-    expected = reference.hindsight_value_targets(log_probs, original, lengths, rewards, correct_first_action, weighted)
+@pytest.mark.parametrize("cut_short", [False, True])
+def test_hindsight_value_targets_match_reference(seed, correct_first_action, weighted, cut_short):
+    lengths, mask, log_probs, original, rewards, alive, values, _, _ = random_batch(seed)
+    bootstrap = random_bootstrap(seed, lengths, alive) if cut_short else None
+    targets_of = t(rewards)
+    if cut_short:
+        targets_of = hindsight.bootstrapped_rewards(targets_of, t(values[..., 1:]), t(bootstrap))
+    got = hindsight.hindsight_value_targets(t(log_probs), t(original), t(mask), targets_of, correct_first_action, weighted)
+    expected = reference.hindsight_value_targets(
+        log_probs, original, lengths, rewards, correct_first_action, weighted, values, bootstrap
+    )
     np.testing.assert_allclose(got.numpy(), expected, rtol=1e-9, atol=1e-12)
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_expected_sarsa_targets_match_reference(seed):
+@pytest.mark.parametrize("cut_short", [False, True])
+def test_expected_sarsa_targets_match_reference(seed, cut_short):
     lengths, _, _, _, rewards, alive, _, q_values, probs = random_batch(seed)
-    got = hindsight.expected_sarsa_targets(t(rewards), t(q_values[:, :, 1:]), t(probs[:, :, 1:]), t(alive)).numpy()
-    np.testing.assert_allclose(got, reference.expected_sarsa_targets(lengths, rewards, alive, q_values, probs), rtol=1e-12)
+    bootstrap = random_bootstrap(seed, lengths, alive) if cut_short else None
+    next_q, next_probs = t(q_values[:, :, 1:]), t(probs[:, :, 1:])
+    got = hindsight.expected_sarsa_targets(t(rewards), next_q, next_probs, t(alive), optional(bootstrap)).numpy()
+    expected = reference.expected_sarsa_targets(lengths, rewards, alive, q_values, probs, bootstrap)
+    np.testing.assert_allclose(got, expected, rtol=1e-12)
     np.testing.assert_allclose(hindsight.expected_values(t(q_values), t(probs)).numpy(), (q_values * probs).sum(-1))
 
 
@@ -317,15 +370,22 @@ def make(algo, kwargs, seed=0, **extra):
     return algo("MultiInputPolicy", env, batch_size=4, seed=seed, device="cpu", policy_kwargs=policy_kwargs, **kwargs, **extra)
 
 
-def uneven_batch(model):
+def find_batch(model, wanted, what):
     _, callback = model._setup_learn(10**6)
     for _ in range(50):
         model.collect_rollouts(model.env, callback, model.rollout_buffer, 1)
         data = model.prepare_batch()
-        lengths = data.action_mask.sum(1)
-        if int(lengths.min()) < int(lengths.max()) and data.goals.shape[0] > 1:
+        if wanted(data):
             return data
-    raise AssertionError("no uneven batch")
+    raise AssertionError(f"no {what} batch")
+
+
+def uneven_batch(model):
+    def uneven(data):
+        lengths = data.action_mask.sum(1)
+        return int(lengths.min()) < int(lengths.max()) and data.goals.shape[0] > 1
+
+    return find_batch(model, uneven, "uneven")
 
 
 def expected_losses(model, policy, data):
@@ -339,11 +399,15 @@ def expected_losses(model, policy, data):
     lengths = data.action_mask.sum(1).numpy()
     mask, actions = data.action_mask.numpy(), data.actions.numpy()
     goal_rewards, goal_alive = data.goal_rewards.double().numpy(), data.goal_alive.numpy()
+    goal_bootstrap = data.goal_bootstrap.numpy() if model.bootstrap_cut_short else None
     values = (probs * out).sum(-1) if model.critic == "expected_sarsa" else out[..., 0]
-    terms = reference.hac_terms(log_probs[:, :n_goals], log_probs[:, n_goals], lengths, goal_rewards, goal_alive, values)
+    terms = reference.hac_terms(
+        log_probs[:, :n_goals], log_probs[:, n_goals], lengths, goal_rewards, goal_alive, values, goal_bootstrap
+    )
     policy_loss = reference.surrogate_loss(log_probs[:, :n_goals], terms, goal_alive)
     rewards = np.concatenate([goal_rewards, data.rewards.double().numpy()[:, None]], axis=1)
     alive = np.concatenate([goal_alive, mask[:, None]], axis=1)
+    bootstrap = None if goal_bootstrap is None else np.concatenate([goal_bootstrap, np.zeros_like(mask[:, None])], axis=1)
     if isinstance(model, HAC):
         predictions, rewards, alive = values[:, n_goals:, :-1], rewards[:, n_goals:], alive[:, n_goals:]
         if model.critic == "mc":
@@ -353,11 +417,18 @@ def expected_losses(model, policy, data):
     elif model.critic == "mc":
         predictions = values[..., :-1]
         targets = reference.hindsight_value_targets(
-            log_probs, log_probs[:, n_goals], lengths, rewards, model.correct_first_action, model.weighted_critic_targets
+            log_probs,
+            log_probs[:, n_goals],
+            lengths,
+            rewards,
+            model.correct_first_action,
+            model.weighted_critic_targets,
+            values,
+            bootstrap,
         )
     else:
         predictions = np.take_along_axis(out[:, :, :-1], actions[:, None, :, None].repeat(n_goals + 1, 1), -1)[..., 0]
-        targets = reference.expected_sarsa_targets(lengths, rewards, alive, out, probs)
+        targets = reference.expected_sarsa_targets(lengths, rewards, alive, out, probs, bootstrap)
     rewarded = goal_rewards != 0
     signal = float((terms * rewarded).sum()), float((terms * ~rewarded).sum())
     return policy_loss, reference.masked_mse(predictions, targets, alive), signal
@@ -374,8 +445,10 @@ def test_update_losses_match_references(algo, kwargs):
         return step(loss, optimizer, name)
 
     model._step = spy  # type: ignore[method-assign]
+    cut_short = 0
     for _ in range(3):  # a few updates, so that the networks differ from their initialisation
         data = uneven_batch(model)
+        cut_short += int(data.goal_bootstrap.sum())
         before = copy.deepcopy(model.policy)
         stats = model._update(data)
         policy_loss, critic_loss, (rewarded_term, unrewarded_term) = expected_losses(model, before, data)
@@ -385,6 +458,34 @@ def test_update_losses_match_references(algo, kwargs):
         assert stats["unrewarded_term"] == pytest.approx(unrewarded_term, rel=1e-4, abs=1e-6)
     for key in ("policy_loss", "critic_loss", "explained_variance", "advantage", "effective_sample_size"):
         assert key in stats
+    assert cut_short > 0  # the batches exercise the bootstrapped slots
+
+
+def unreached_pursued_goals(data):
+    """(episode, goal column) of the pursued goals that no episode of the batch reached."""
+    column = {tuple(goal): j for j, goal in enumerate(data.goals.tolist())}
+    pursued = [(i, column.get(tuple(goal))) for i, goal in enumerate(data.desired_goals.tolist())]
+    return [(i, j) for i, j in pursued if j is not None and not data.goal_rewards[:, j].any()]
+
+
+def test_unreached_pursued_goal_has_a_term_only_with_a_critic():
+    model = make(HAC, {"critic": "mc"})
+    data = find_batch(model, unreached_pursued_goals, "unsuccessful")
+    goals = {tuple(goal) for goal in data.goals.tolist()}
+    assert {tuple(goal) for goal in data.desired_goals.tolist()} <= goals
+    unreached = unreached_pursued_goals(data)
+    i, j = unreached[0]
+    values = th.randn(data.actions.shape[0], data.goals.shape[0], data.actions.shape[1] + 1)
+    weights = th.ones_like(data.goal_rewards)
+    # With a critic, the advantage of an unreached goal is not 0: its term carries signal and must be in the set.
+    advantages = hindsight.td_advantages(data.goal_rewards, values, data.goal_alive, data.goal_bootstrap)
+    assert hindsight.hac_advantage_term(weights, advantages, data.goal_alive)[i, j].abs().sum() > 0
+    # HPG's term for it is exactly 0 (no reward under that goal anywhere in the batch): HPG needs no such goal.
+    assert hindsight.hpg_return_term(weights, data.goal_rewards, data.goal_alive)[:, j].abs().sum() == 0
+    thesis = make(HAC, {"critic": "mc", **THESIS})
+    thesis_data = uneven_batch(thesis)
+    achieved = {tuple(goal) for goal in thesis_data.observations["achieved_goal"][:, 1:][thesis_data.action_mask].tolist()}
+    assert {tuple(goal) for goal in thesis_data.goals.tolist()} == achieved
 
 
 def test_critic_steps_take_several_critic_steps():

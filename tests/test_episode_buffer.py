@@ -35,7 +35,7 @@ def test_whole_episodes_no_step_lost_or_double_counted(n_envs, batch_size):
     buffer = EpisodeBuffer(batch_size, env.observation_space, n_envs, initial_capacity=2)  # forces growth
     batches, steps = collect(env, buffer, 6, np.random.default_rng(0))
     stored = sum(int(b.lengths.sum()) for b in batches)
-    waiting = sum(len(actions) for _, actions, _ in buffer._completed)
+    waiting = sum(len(actions) for _, actions, _, _ in buffer._completed)
     assert stored + waiting + int(buffer._steps.sum()) == steps
     for batch in batches:
         assert batch.n_episodes == batch_size
@@ -51,6 +51,7 @@ def test_whole_episodes_no_step_lost_or_double_counted(n_envs, batch_size):
                 np.testing.assert_array_equal(states[t + 1], expected)
             success = np.array_equal(states[length], goal)
             assert success or length == n_bits
+            assert batch.terminated[i] == success  # a time limit truncates: it does not terminate
             assert batch.rewards[i, length - 1] == (n_bits + 1 - length if success else 0)
             assert not batch.action_mask[i, length:].any() and batch.action_mask[i, :length].all()
 
@@ -80,9 +81,12 @@ def test_hindsight_goal_set_excludes_reset_state_and_caps_per_episode():
 def test_relabelling_matches_per_step_loop(env_id):
     env = make_goal_vec_env(env_id, n_envs=2, seed=5)
     buffer = EpisodeBuffer(4, env.observation_space, 2)
-    (batch,), _ = collect(env, buffer, 1, np.random.default_rng(3))
+    rng = np.random.default_rng(3)
+    batch = collect(env, buffer, 1, rng)[0][0]
+    while not batch.terminated.any():  # an episode that reached its goal cuts the others' goals short
+        batch = collect(env, buffer, 1, rng)[0][0]
     goals = hindsight_goals(batch, None, np.random.default_rng(0))
-    rewards, alive = relabel(batch, goals, env.compute_reward, env.compute_terminated)
+    rewards, alive, bootstrap = relabel(batch, goals, env.compute_reward, env.compute_terminated)
 
     def reward_fn(ag, g, info):
         return env.compute_reward(ag[None], g[None], [info])[0]
@@ -91,16 +95,23 @@ def test_relabelling_matches_per_step_loop(env_id):
         return env.compute_terminated(ag[None], g[None], [info])[0]
 
     for i in range(batch.n_episodes):
+        length = batch.lengths[i]
+        ended_at_own_goal = bool(batch.terminated[i]) and bool(
+            terminated_fn(batch.achieved_goals[i, length], batch.desired_goals[i], {"time_step": length})
+        )
         for j, goal in enumerate(goals):
-            ref_rewards, ref_alive = reference.relabel_episode(
-                batch.achieved_goals[i], goal, batch.lengths[i], reward_fn, terminated_fn
+            ref_rewards, ref_alive, ref_bootstrap = reference.relabel_episode(
+                batch.achieved_goals[i], goal, length, reward_fn, terminated_fn, ended_at_own_goal
             )
-            np.testing.assert_array_equal(rewards[i, j, : batch.lengths[i]], ref_rewards)
-            np.testing.assert_array_equal(alive[i, j, : batch.lengths[i]], ref_alive)
-            assert not alive[i, j, batch.lengths[i] :].any()
-        # Relabelling with the original goal reproduces the env's own rewards.
-        own, _ = relabel(batch, batch.desired_goals[i : i + 1], env.compute_reward, env.compute_terminated)
+            np.testing.assert_array_equal(rewards[i, j, :length], ref_rewards)
+            np.testing.assert_array_equal(alive[i, j, :length], ref_alive)
+            np.testing.assert_array_equal(bootstrap[i, j, :length], ref_bootstrap)
+            assert not alive[i, j, length:].any() and not bootstrap[i, j, length:].any()
+        # Relabelling with the original goal reproduces the env's own rewards and is never cut short.
+        own, _, own_bootstrap = relabel(batch, batch.desired_goals[i : i + 1], env.compute_reward, env.compute_terminated)
         np.testing.assert_array_equal(own[i, 0], batch.rewards[i])
+        assert not own_bootstrap[i].any()
+    assert bootstrap.any() and batch.terminated.any()
 
 
 def test_batched_hpg_loss_matches_loop_over_goals_and_steps():

@@ -76,6 +76,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
     policy: GoalConditionedPolicy  # type: ignore[assignment]
     rollout_buffer: EpisodeBuffer  # type: ignore[assignment]
     hindsight: bool = True
+    #: add the goals the episodes pursued to the hindsight goal set (an unreached one earns no reward, so only an
+    #: estimator with a critic has a term for it)
+    include_pursued_goals: bool = False
 
     def __init__(
         self,
@@ -246,14 +249,16 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         batch = self.rollout_buffer.get()
         offset = self._reward_offset_value
         if self.hindsight:
-            goals = hindsight_goals(batch, self.max_active_goals, self._goal_rng)
-            goal_rewards, goal_alive = relabel(batch, goals, self._compute_reward, self._compute_terminated, offset)
+            goals = hindsight_goals(batch, self.max_active_goals, self._goal_rng, self.include_pursued_goals)
+            goal_rewards, goal_alive, goal_bootstrap = relabel(
+                batch, goals, self._compute_reward, self._compute_terminated, offset
+            )
         else:
             goals = np.zeros((0, *batch.desired_goals.shape[1:]), dtype=np.float32)
             goal_rewards = np.zeros((batch.n_episodes, 0, batch.actions.shape[1]), dtype=np.float32)
-            goal_alive = goal_rewards.astype(bool)
+            goal_alive = goal_bootstrap = goal_rewards.astype(bool)
         batch.rewards = (batch.rewards + offset) * batch.action_mask
-        return to_torch(batch, goals, goal_rewards, goal_alive, self.device)
+        return to_torch(batch, goals, goal_rewards, goal_alive, goal_bootstrap, self.device)
 
     def train(self) -> None:
         """One training step on the next batch of whole episodes."""

@@ -87,6 +87,7 @@ class EpisodeBatch:
     :param rewards: ``[E, T]`` rewards the env gave for the original goals.
     :param action_mask: ``[E, T]`` real actions.
     :param lengths: ``[E]`` number of actions of each episode.
+    :param terminated: ``[E]`` the env terminated the episode (``False``: it was truncated, at a time limit).
     """
 
     observations: dict[str, np.ndarray]
@@ -94,6 +95,7 @@ class EpisodeBatch:
     rewards: np.ndarray
     action_mask: np.ndarray
     lengths: np.ndarray
+    terminated: np.ndarray
 
     @property
     def n_episodes(self) -> int:
@@ -121,6 +123,8 @@ class HindsightData:
     :param goals: ``[G, D]`` the hindsight goal set shared by the batch.
     :param goal_rewards: ``[E, G, T]`` relabelled rewards (cut after the goal is first achieved).
     :param goal_alive: ``[E, G, T]`` actions that belong to each relabelled episode.
+    :param goal_bootstrap: ``[E, G, T]`` the last action of each relabelled episode whose data was cut short (see
+        :func:`relabel`): the value of the state after it is the value of an unfinished episode, not 0.
     """
 
     observations: dict[str, th.Tensor]
@@ -130,6 +134,7 @@ class HindsightData:
     goals: th.Tensor
     goal_rewards: th.Tensor
     goal_alive: th.Tensor
+    goal_bootstrap: th.Tensor
 
     @property
     def states(self) -> dict[str, th.Tensor]:
@@ -168,7 +173,7 @@ class EpisodeBuffer:
         self._actions = np.zeros((n_envs, initial_capacity), dtype=np.int64)
         self._rewards = np.zeros((n_envs, initial_capacity), dtype=np.float32)
         self._steps = np.zeros(n_envs, dtype=np.int64)
-        self._completed: deque[tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]] = deque()
+        self._completed: deque[tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, bool]] = deque()
         self._env_index = np.arange(n_envs)
 
     @property
@@ -205,7 +210,8 @@ class EpisodeBuffer:
         :param actions: ``[n_envs]``.
         :param rewards: ``[n_envs]``.
         :param dones: ``[n_envs]`` episode ended (terminated or truncated) with this step.
-        :param infos: per-env infos; ended episodes carry ``terminal_observation``.
+        :param infos: per-env infos; ended episodes carry ``terminal_observation``, and ``TimeLimit.truncated`` when
+            they were truncated (SB3's VecEnv convention).
         """
         if int(self._steps.max()) >= self._capacity:
             self._grow()
@@ -217,39 +223,42 @@ class EpisodeBuffer:
         self._steps += 1
         if dones.any():
             for env_idx in np.flatnonzero(dones):
-                self._finish(int(env_idx), infos[env_idx]["terminal_observation"])
+                info = infos[env_idx]
+                self._finish(int(env_idx), info["terminal_observation"], not info.get("TimeLimit.truncated", False))
 
-    def _finish(self, env_idx: int, terminal_obs: dict[str, np.ndarray]) -> None:
+    def _finish(self, env_idx: int, terminal_obs: dict[str, np.ndarray], terminated: bool) -> None:
         length = int(self._steps[env_idx])
         observations = {}
         for key, value in self._obs.items():
             episode = value[env_idx, : length + 1].copy()
             episode[length] = terminal_obs[key]
             observations[key] = episode
-        self._completed.append((observations, self._actions[env_idx, :length].copy(), self._rewards[env_idx, :length].copy()))
+        actions, rewards = self._actions[env_idx, :length].copy(), self._rewards[env_idx, :length].copy()
+        self._completed.append((observations, actions, rewards, terminated))
         self._steps[env_idx] = 0
 
     def get(self) -> EpisodeBatch:
         """Remove and return the oldest ``batch_size`` complete episodes, padded."""
         assert self.full, f"Only {len(self._completed)} of {self.batch_size} episodes are complete."
         episodes = [self._completed.popleft() for _ in range(self.batch_size)]
-        lengths = np.array([len(actions) for _, actions, _ in episodes], dtype=np.int64)
+        lengths = np.array([len(actions) for _, actions, _, _ in episodes], dtype=np.int64)
         horizon = int(lengths.max())
         n = self.batch_size
         observations = {}
         for key in self._obs:
             stacked = np.empty((n, horizon + 1, *self._obs[key].shape[2:]), dtype=self._obs[key].dtype)
-            for i, (obs, _, _) in enumerate(episodes):
+            for i, (obs, _, _, _) in enumerate(episodes):
                 stacked[i, : lengths[i] + 1] = obs[key]
                 stacked[i, lengths[i] + 1 :] = obs[key][-1]
             observations[key] = stacked
         actions = np.zeros((n, horizon), dtype=np.int64)
         rewards = np.zeros((n, horizon), dtype=np.float32)
-        for i, (_, episode_actions, episode_rewards) in enumerate(episodes):
+        for i, (_, episode_actions, episode_rewards, _) in enumerate(episodes):
             actions[i, : lengths[i]] = episode_actions
             rewards[i, : lengths[i]] = episode_rewards
         action_mask = np.arange(horizon)[None, :] < lengths[:, None]
-        return EpisodeBatch(observations, actions, rewards, action_mask, lengths)
+        terminated = np.array([episode_terminated for *_, episode_terminated in episodes], dtype=bool)
+        return EpisodeBatch(observations, actions, rewards, action_mask, lengths, terminated)
 
 
 def unique_rows(rows: np.ndarray) -> np.ndarray:
@@ -268,7 +277,9 @@ def unique_rows(rows: np.ndarray) -> np.ndarray:
     return rows[distinct]
 
 
-def hindsight_goals(batch: EpisodeBatch, max_active_goals: int | None, rng: np.random.Generator) -> np.ndarray:
+def hindsight_goals(
+    batch: EpisodeBatch, max_active_goals: int | None, rng: np.random.Generator, include_pursued: bool = False
+) -> np.ndarray:
     """
     The hindsight goal set of a batch: the unique goals achieved after at least one action.
 
@@ -279,13 +290,14 @@ def hindsight_goals(batch: EpisodeBatch, max_active_goals: int | None, rng: np.r
     :param batch: the episodes.
     :param max_active_goals: cap per episode, or ``None`` for all.
     :param rng: the generator used for the sampling.
-    :return: ``[G, D]`` goals (may be empty).
+    :param include_pursued: add the goals the episodes pursued (reached or not) to the set.
+    :return: ``[G, *goal_shape]`` goals (may be empty).
     """
     achieved = batch.achieved_goals[:, 1:]
     goal_shape = achieved.shape[2:]
     flat = achieved.reshape(achieved.shape[0], achieved.shape[1], -1)
     if max_active_goals is None:
-        goals = unique_rows(flat[batch.action_mask])
+        chosen = [flat[batch.action_mask]]
     else:
         chosen = []
         for i in range(batch.n_episodes):
@@ -293,7 +305,9 @@ def hindsight_goals(batch: EpisodeBatch, max_active_goals: int | None, rng: np.r
             if len(episode_goals) > max_active_goals:
                 episode_goals = episode_goals[rng.choice(len(episode_goals), size=max_active_goals, replace=False)]
             chosen.append(episode_goals)
-        goals = unique_rows(np.concatenate(chosen, axis=0))
+    if include_pursued:
+        chosen.append(batch.desired_goals.reshape(batch.n_episodes, -1).astype(flat.dtype))
+    goals = unique_rows(np.concatenate(chosen, axis=0))
     return goals.reshape(len(goals), *goal_shape)
 
 
@@ -303,26 +317,33 @@ def relabel(
     compute_reward: Callable[..., np.ndarray],
     compute_terminated: Callable[..., np.ndarray] | None,
     reward_offset: float = 0.0,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    Rewards and relabelled-episode masks of every (episode, goal, action), in one vectorised call each.
+    Rewards, relabelled-episode masks and bootstrap slots of every (episode, goal, action), vectorised.
 
     The reward after action ``t`` is ``compute_reward(achieved_goal[t + 1], goal, info)`` with ``info`` a
     dict of arrays holding ``time_step = t + 1``. A relabelled episode ends with the first action after
-    which ``compute_terminated`` is true (never, when the env does not define it).
+    which ``compute_terminated`` is true (never, when the env does not define it), or with the episode's data.
+
+    Where the data ends first, the relabelled episode is *cut short* when the env terminated the episode because it
+    reached the goal it pursued: under another goal it would have gone on, so the state after its last action has
+    the value of an unfinished episode. A truncated episode ends at the task's horizon (value 0 after it, the
+    finite-horizon value of a time-aware critic), and an episode the env terminated without reaching its goal ended
+    in a terminal state for every goal.
 
     :param batch: the episodes.
-    :param goals: ``[G, D]``.
+    :param goals: ``[G, *goal_shape]``.
     :param compute_reward: the env's vectorised ``compute_reward``.
     :param compute_terminated: the env's vectorised ``compute_terminated`` or ``None``.
     :param reward_offset: added to every relabelled reward (see the algorithms' ``reward_offset``).
-    :return: ``rewards`` and ``alive``, both ``[E, G, T]``.
+    :return: ``rewards``, ``alive`` and ``bootstrap`` (the last action of each cut-short relabelled episode), each
+        ``[E, G, T]``.
     """
     n_episodes, horizon = batch.actions.shape
     n_goals = len(goals)
     if n_goals == 0:
         empty = np.zeros((n_episodes, 0, horizon), dtype=np.float32)
-        return empty, empty.astype(bool)
+        return empty, empty.astype(bool), empty.astype(bool)
     goal_shape = goals.shape[1:]
     achieved = np.broadcast_to(batch.achieved_goals[:, None, 1:], (n_episodes, n_goals, horizon, *goal_shape))
     desired = np.broadcast_to(goals[None, :, None], (n_episodes, n_goals, horizon, *goal_shape))
@@ -333,14 +354,23 @@ def relabel(
     info = {"time_step": time_step.reshape(rows)}
     rewards = np.asarray(compute_reward(achieved, desired, info), dtype=np.float32).reshape(n_episodes, n_goals, horizon)
     mask = np.broadcast_to(batch.action_mask[:, None], rewards.shape)
+    last_action = np.arange(horizon) == (batch.lengths - 1)[:, None, None]  # [E, 1, T]
     if compute_terminated is None:
         alive = mask.copy()
+        bootstrap = np.zeros_like(alive)
     else:
         terminated = np.asarray(compute_terminated(achieved, desired, info), dtype=bool).reshape(rewards.shape)
         ended_before = np.cumsum(terminated, axis=-1) - terminated > 0
         alive = mask & ~ended_before
+        final = np.arange(n_episodes), batch.lengths
+        final_info = {"time_step": batch.lengths}
+        reached_own_goal = np.asarray(
+            compute_terminated(batch.achieved_goals[final], batch.desired_goals, final_info), dtype=bool
+        ).reshape(n_episodes)
+        cut_short = (batch.terminated & reached_own_goal)[:, None, None]
+        bootstrap = cut_short & last_action & alive & ~terminated
     rewards = (rewards + reward_offset) * alive
-    return rewards, alive
+    return rewards, alive, bootstrap
 
 
 def failure_reward(observation_space: spaces.Dict, compute_reward: Callable[..., np.ndarray], sample: dict) -> float | None:
@@ -368,7 +398,12 @@ def failure_reward(observation_space: spaces.Dict, compute_reward: Callable[...,
 
 
 def to_torch(
-    batch: EpisodeBatch, goals: np.ndarray, goal_rewards: np.ndarray, goal_alive: np.ndarray, device: th.device
+    batch: EpisodeBatch,
+    goals: np.ndarray,
+    goal_rewards: np.ndarray,
+    goal_alive: np.ndarray,
+    goal_bootstrap: np.ndarray,
+    device: th.device,
 ) -> HindsightData:
     """Move a relabelled batch to ``device`` as :class:`HindsightData`."""
 
@@ -383,4 +418,5 @@ def to_torch(
         goals=tensor(goals, th.float32),
         goal_rewards=tensor(goal_rewards),
         goal_alive=tensor(goal_alive),
+        goal_bootstrap=tensor(goal_bootstrap),
     )

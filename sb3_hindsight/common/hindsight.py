@@ -189,19 +189,39 @@ def gcpg_return_term(rewards: th.Tensor, action_mask: th.Tensor, baseline: th.Te
     return term * action_mask
 
 
-def td_targets(rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor) -> th.Tensor:
+def td_targets(
+    rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None
+) -> th.Tensor:
     """
-    One-step TD(0) targets ``r_{t+1} + V(s_{t+1})``, with ``V = 0`` after the last state of an episode.
+    One-step TD(0) targets ``r_{t+1} + V(s_{t+1})``, with ``V = 0`` after the last state of an episode unless its
+    data was cut short there.
 
     :param rewards: ``[..., T]`` reward after each action.
     :param next_values: ``[..., T]`` value of the state after each action (no gradient).
     :param alive: ``[..., T]`` real actions of the (relabelled) episode.
+    :param bootstrap: optional ``[..., T]``, ``True`` at the last action of a relabelled episode whose data was cut
+        short (the episode ended at the goal it pursued, not at this one): ``V(s_{t+1})`` counts there too.
     :return: ``[..., T]``.
     """
-    # The state after the last action is terminal or the horizon: its value is 0.
+    # The state after the last action is terminal or the horizon: its value is 0 unless the data was cut short.
     next_alive = th.zeros_like(alive)
     next_alive[..., :-1] = alive[..., 1:]
+    if bootstrap is not None:
+        next_alive = next_alive | bootstrap
     return (rewards + next_values.detach() * next_alive) * alive
+
+
+def bootstrapped_rewards(rewards: th.Tensor, next_values: th.Tensor, bootstrap: th.Tensor) -> th.Tensor:
+    """
+    Rewards that end each cut-short relabelled episode with the value of the state its data stops in: a Monte-Carlo
+    return over them estimates the return of the unfinished episode, ``sum r + V(s_L)``.
+
+    :param rewards: ``[..., T]`` reward after each action.
+    :param next_values: ``[..., T]`` value of the state after each action (no gradient).
+    :param bootstrap: ``[..., T]`` the last action of each cut-short relabelled episode (see :func:`td_targets`).
+    :return: ``[..., T]``.
+    """
+    return rewards + next_values.detach() * bootstrap
 
 
 def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
@@ -224,20 +244,23 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
 # Values are indexed by state: ``values[..., t]`` is ``V(s_t, g, t)`` for ``t = 0 .. T`` (``T + 1`` slots, the last
 # one the state after the final action), while rewards and masks are indexed by action as above.
 # ---------------------------------------------------------------------------------------------------------------
-def td_advantages(rewards: th.Tensor, values: th.Tensor, alive: th.Tensor) -> th.Tensor:
+def td_advantages(
+    rewards: th.Tensor, values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None
+) -> th.Tensor:
     """
     The one-step advantage estimate ``r_{t+1}(g) + V(s_{t+1}, g, t+1) - V(s_t, g, t)`` of eq. 3.9.
 
     ``V(s_{t+1})`` is 0 when the relabelled episode ended with ``a_t`` (the goal was achieved) or ``s_{t+1}`` is
-    the episode's last state (see :func:`td_targets`).
+    the episode's last state, unless the data was cut short there (see :func:`td_targets`).
 
     :param rewards: ``[..., T]`` reward after each action.
     :param values: ``[..., T + 1]`` state values ``V(s_0) .. V(s_T)`` (no gradient flows).
     :param alive: ``[..., T]`` actions of the (relabelled) episode.
+    :param bootstrap: optional ``[..., T]`` last actions of cut-short relabelled episodes.
     :return: ``[..., T]`` (zero where not alive).
     """
     values = values.detach()
-    return td_targets(rewards, values[..., 1:], alive) - values[..., :-1] * alive
+    return td_targets(rewards, values[..., 1:], alive, bootstrap) - values[..., :-1] * alive
 
 
 def hac_advantage_term(weights: th.Tensor, advantages: th.Tensor, alive: th.Tensor) -> th.Tensor:
@@ -331,20 +354,27 @@ def expected_values(q_values: th.Tensor, probs: th.Tensor) -> th.Tensor:
     return (probs.detach() * q_values).sum(-1)
 
 
-def expected_sarsa_targets(rewards: th.Tensor, next_q_values: th.Tensor, next_probs: th.Tensor, alive: th.Tensor) -> th.Tensor:
+def expected_sarsa_targets(
+    rewards: th.Tensor,
+    next_q_values: th.Tensor,
+    next_probs: th.Tensor,
+    alive: th.Tensor,
+    bootstrap: th.Tensor | None = None,
+) -> th.Tensor:
     """
     Goal-conditional Expected SARSA targets (eq. 3.12) of ``Q(s_t, a_t, g, t)``.
 
     ``r_{t+1}(g) + sum_a pi(a|s_{t+1},g) Q(s_{t+1}, a, g, t+1)``, with 0 for the second term when the relabelled
-    episode ended with ``a_t`` or ``s_{t+1}`` is the last state.
+    episode ended with ``a_t`` or ``s_{t+1}`` is the last state, unless the data was cut short there.
 
     :param rewards: ``[..., T]`` reward after each action.
     :param next_q_values: ``[..., T, n_actions]`` ``Q(s_{t+1}, ., g)`` (no gradient).
     :param next_probs: ``[..., T, n_actions]`` ``pi(. | s_{t+1}, g)``.
     :param alive: ``[..., T]`` actions of the (relabelled) episode.
+    :param bootstrap: optional ``[..., T]`` last actions of cut-short relabelled episodes (see :func:`td_targets`).
     :return: ``[..., T]``.
     """
-    return td_targets(rewards, expected_values(next_q_values.detach(), next_probs), alive)
+    return td_targets(rewards, expected_values(next_q_values.detach(), next_probs), alive, bootstrap)
 
 
 def critic_regression_loss(predictions: th.Tensor, targets: th.Tensor, mask: th.Tensor) -> th.Tensor:

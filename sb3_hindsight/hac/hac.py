@@ -34,6 +34,12 @@ class _ActorCritic(HindsightAlgorithm):
     :param critic_steps: critic Adam steps per batch (1 in the thesis); the bootstrapped targets are recomputed
         with the updated critic before every step.
     :param max_active_goals: hindsight goals sampled per episode (``None``: all achieved goals of the batch).
+    :param bootstrap_cut_short: where a relabelled episode's data stops before its goal was achieved because the
+        episode ended at the goal it pursued, the advantages and targets bootstrap the value of the state the data
+        stops in (``False``: the thesis's rule, 0 after every episode's last state).
+    :param include_pursued_goals: the actor's goal set holds the goals the episodes pursued as well as the achieved
+        ones: with a critic, the advantage of an unreached goal is not 0 (``False``: achieved goals only, the thesis's
+        goal set).
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -50,6 +56,8 @@ class _ActorCritic(HindsightAlgorithm):
         critic_learning_rate: float = 5e-4,
         critic_steps: int = 1,
         max_active_goals: int | None = None,
+        bootstrap_cut_short: bool = True,
+        include_pursued_goals: bool = True,
         **kwargs: Any,
     ) -> None:
         if critic not in self.critic_choices:
@@ -58,6 +66,8 @@ class _ActorCritic(HindsightAlgorithm):
             raise ValueError(f"critic_steps must be a positive integer, got {critic_steps}.")
         self.critic = critic
         self.critic_steps = int(critic_steps)
+        self.bootstrap_cut_short = bootstrap_cut_short
+        self.include_pursued_goals = include_pursued_goals
         super().__init__(
             policy,
             env,
@@ -87,18 +97,28 @@ class _ActorCritic(HindsightAlgorithm):
         """``V(s_t, g, t)`` ``[E, G', T + 1]`` from the critic's output ``[E, G', T + 1, n_out]``."""
         return critic_out[..., 0]
 
-    def _critic_data(self, data: HindsightData, goals: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+    def _bootstrap(self, data: HindsightData) -> th.Tensor | None:
+        """``[E, G, T]`` the last actions whose next state's value is bootstrapped, or ``None`` (the thesis's rule)."""
+        return data.goal_bootstrap if self.bootstrap_cut_short else None
+
+    def _critic_data(
+        self, data: HindsightData, goals: th.Tensor
+    ) -> tuple[th.Tensor, th.Tensor, th.Tensor, th.Tensor | None]:
         """
-        The goals the critic is fit on, with their rewards and relabelled-episode masks.
+        The goals the critic is fit on, with their rewards, relabelled-episode masks and bootstrap slots.
 
         :param data: the batch.
         :param goals: ``[E, G + 1, D]`` hindsight goals then original goals.
-        :return: goals ``[E, G', D]``, rewards ``[E, G', T]`` and alive ``[E, G', T]``.
+        :return: goals ``[E, G', D]``, rewards ``[E, G', T]``, alive ``[E, G', T]`` and bootstrap ``[E, G', T]`` or
+            ``None`` (an episode is never cut short under the goal it pursued).
         """
         rewards, alive = data.rewards.unsqueeze(1), data.action_mask.unsqueeze(1)
         if not self.hindsight_critic:
-            return goals[:, -1:], rewards, alive
-        return goals, th.cat([data.goal_rewards, rewards], dim=1), th.cat([data.goal_alive, alive], dim=1)
+            return goals[:, -1:], rewards, alive, None
+        bootstrap = self._bootstrap(data)
+        if bootstrap is not None:
+            bootstrap = th.cat([bootstrap, th.zeros_like(alive)], dim=1)
+        return goals, th.cat([data.goal_rewards, rewards], dim=1), th.cat([data.goal_alive, alive], dim=1), bootstrap
 
     def _critic_loss(
         self,
@@ -106,6 +126,7 @@ class _ActorCritic(HindsightAlgorithm):
         critic_out: th.Tensor,
         rewards: th.Tensor,
         alive: th.Tensor,
+        bootstrap: th.Tensor | None,
         log_probs: th.Tensor,
         probs: th.Tensor | None,
     ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
@@ -116,6 +137,7 @@ class _ActorCritic(HindsightAlgorithm):
         :param critic_out: ``[E, G', T + 1, n_out]`` critic output (with gradient).
         :param rewards: ``[E, G', T]``.
         :param alive: ``[E, G', T]``.
+        :param bootstrap: ``[E, G', T]`` last actions of cut-short relabelled episodes, or ``None``.
         :param log_probs: ``[E, G', T]`` ``log pi(a_t | s_t, g)`` of the critic's goals (no gradient).
         :param probs: ``[E, G', T + 1, n_actions]`` or ``None``.
         :return: predictions ``[E, G', T]`` (with gradient), targets and mask of the same shape.
@@ -125,7 +147,7 @@ class _ActorCritic(HindsightAlgorithm):
     def _fit_critic(self, data: HindsightData, goals: th.Tensor, log_probs: th.Tensor, probs: th.Tensor | None) -> dict:
         """``critic_steps`` Adam steps of the critic; the statistics are those of the first (pre-update) step."""
         assert self.policy.critic_optimizer is not None
-        critic_goals, rewards, alive = self._critic_data(data, goals)
+        critic_goals, rewards, alive, bootstrap = self._critic_data(data, goals)
         if not self.hindsight_critic:
             log_probs = log_probs[:, -1:]
             probs = None if probs is None else probs[:, -1:]
@@ -133,7 +155,7 @@ class _ActorCritic(HindsightAlgorithm):
         stats: dict[str, float] = {}
         for step in range(self.critic_steps):
             critic_out = self.policy.critic_values(data.observations, critic_goals)
-            predictions, targets, mask = self._critic_loss(data, critic_out, rewards, alive, log_probs, probs)
+            predictions, targets, mask = self._critic_loss(data, critic_out, rewards, alive, bootstrap, log_probs, probs)
             loss = hindsight.critic_regression_loss(predictions, targets, mask)
             value = self._step(loss, self.policy.critic_optimizer, "critic loss")
             if step == 0:
@@ -158,7 +180,7 @@ class _ActorCritic(HindsightAlgorithm):
         with th.no_grad():
             critic_out = self.policy.critic_values(data.observations, goals[:, :n_goals])
             values = self._state_values(critic_out, None if probs is None else probs[:, :n_goals])
-        advantages = hindsight.td_advantages(data.goal_rewards, values, data.goal_alive)
+        advantages = hindsight.td_advantages(data.goal_rewards, values, data.goal_alive, self._bootstrap(data))
         stats = self._fit_critic(data, goals, all_log_probs, probs)
         terms = hindsight.hac_advantage_term(weights, advantages, data.goal_alive)
         loss = hindsight.policy_gradient_loss(log_probs, terms, data.goal_alive)
@@ -203,6 +225,12 @@ class HAC(_ActorCritic):
     :param critic_learning_rate: learning rate of the critic.
     :param critic_steps: critic Adam steps per batch (default 1, as the thesis).
     :param max_active_goals: hindsight goals sampled per episode (``None``: all achieved goals of the batch).
+    :param bootstrap_cut_short: ``True``: where a relabelled episode's data stops before its goal was achieved because
+        the episode ended at the goal it pursued, the advantage bootstraps ``V`` of the state the data stops in;
+        ``False``: the thesis's rule, ``V = 0`` after every episode's last state.
+    :param include_pursued_goals: ``True``: the actor's goal set holds the goals the episodes pursued as well as the
+        achieved ones (with a critic an unreached goal's advantage is not 0); ``False``: achieved goals only, as the
+        thesis.
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -214,10 +242,11 @@ class HAC(_ActorCritic):
         critic_out: th.Tensor,
         rewards: th.Tensor,
         alive: th.Tensor,
+        bootstrap: th.Tensor | None,
         log_probs: th.Tensor,
         probs: th.Tensor | None,
     ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
-        values = critic_out[..., 0]  # [E, 1, T + 1]
+        values = critic_out[..., 0]  # [E, 1, T + 1]: the original goals, never cut short
         if self.critic == "mc":
             targets = hindsight.returns_to_go(rewards) * alive
         else:

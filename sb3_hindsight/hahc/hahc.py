@@ -42,6 +42,9 @@ class HAHC(_ActorCritic):
         ``w * r_{t+1}(g)``.
     :param critic_steps: critic Adam steps per batch (default 1, as the thesis).
     :param max_active_goals: hindsight goals sampled per episode (``None``: all achieved goals of the batch).
+    :param bootstrap_cut_short: as :class:`~sb3_hindsight.HAC`'s, for the actor's advantages and every critic target
+        (the Monte-Carlo targets end a cut-short relabelled episode with the critic's value of its last state).
+    :param include_pursued_goals: as :class:`~sb3_hindsight.HAC`'s (the critic is fit on that goal set too).
     :param correct_first_action: Monte-Carlo critic only. ``False`` (the thesis's eq. 3.10): the ratios weighting
         the rewards that follow state ``s_t`` start at ``a_{t+1}``, so ``s_t``'s own action is not corrected and
         the target estimates ``sum_a pi(a|s_t,g_i) Q(s_t,a,g)``. ``True``: they start at ``a_t``, and the target
@@ -65,6 +68,8 @@ class HAHC(_ActorCritic):
         critic_learning_rate: float = 5e-4,
         critic_steps: int = 1,
         max_active_goals: int | None = None,
+        bootstrap_cut_short: bool = True,
+        include_pursued_goals: bool = True,
         correct_first_action: bool = False,
         weighted_critic_targets: bool = True,
         **kwargs: Any,
@@ -80,6 +85,8 @@ class HAHC(_ActorCritic):
             critic_learning_rate=critic_learning_rate,
             critic_steps=critic_steps,
             max_active_goals=max_active_goals,
+            bootstrap_cut_short=bootstrap_cut_short,
+            include_pursued_goals=include_pursued_goals,
             **kwargs,
         )
 
@@ -108,10 +115,13 @@ class HAHC(_ActorCritic):
         critic_out: th.Tensor,
         rewards: th.Tensor,
         alive: th.Tensor,
+        bootstrap: th.Tensor | None,
         log_probs: th.Tensor,
         probs: th.Tensor | None,
     ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         if self.critic == "mc":
+            if bootstrap is not None:
+                rewards = hindsight.bootstrapped_rewards(rewards, critic_out[:, :, 1:, 0], bootstrap)
             original_log_probs = log_probs[:, -1]
             targets = hindsight.hindsight_value_targets(
                 log_probs,
@@ -125,5 +135,5 @@ class HAHC(_ActorCritic):
         assert probs is not None
         actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*critic_out.shape[:2], -1, 1)
         taken = critic_out[:, :, :-1].gather(-1, actions).squeeze(-1)
-        targets = hindsight.expected_sarsa_targets(rewards, critic_out[:, :, 1:].detach(), probs[:, :, 1:], alive)
+        targets = hindsight.expected_sarsa_targets(rewards, critic_out[:, :, 1:].detach(), probs[:, :, 1:], alive, bootstrap)
         return taken, targets, alive
