@@ -8,6 +8,7 @@
 #   definitive:  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor
 #                large_envs_reduced
 #   reference:   dqn_her
+#   beyond the thesis: episode_ends
 # Env: RUNS* (seeds per cell, defaults below), WORKERS (parallel runs), OUT, NO_REPORTS=1 (skip the reports),
 #   DRY_RUN=1 (train nothing: every sweep and analysis script lists its runs that are not finished, "to train:
 #   <folder>"; the reports are skipped). On the committed results no run is listed.
@@ -579,12 +580,35 @@ dqn_her() {
   [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || sb3-hindsight report $f
 }
 
+# The actor-critics' rules at episode ends, beside the thesis's (its rows are the definitive cells of the same rates):
+# -bootstrap bootstraps V where a relabelled episode's data was cut short (the episode ended at the goal it pursued),
+# -pursued puts the pursued goals in the actor's goal set; seeds paired with the definitive rows'.
+episode_ends() {
+  local f=benchmarks/results/episode_ends target env seed runs algo critic label lr critic_lr rates variant name bootstrap pursued
+  for target in BitFlipping8-v0:3:${RUNS_ENDS:-10} FourRooms-v0:0:${RUNS_ENDS_FOUR:-5}; do
+    IFS=: read -r env seed runs <<< "$target"
+    for rates in hac:mc:HAC_MC:5e-4:1e-5 hac:td:HAC_B:5e-4:1e-5 hahc:mc:HAHC_MC:1e-3:1e-7 hahc:expected_sarsa:HAHC_B:1e-3:1e-6; do
+      IFS=: read -r algo critic label lr critic_lr <<< "$rates"
+      [ "$env" = BitFlipping8-v0 ] || [ "$algo" = hac ] || lr=5e-4 critic_lr=1e-7  # four rooms' HAHC rates
+      for variant in bootstrap:True:False pursued:False:True bootstrap-pursued:True:True; do
+        IFS=: read -r name bootstrap pursued <<< "$variant"
+        [ "$env" = BitFlipping8-v0 ] || [ "$name" = bootstrap-pursued ] || continue
+        sweep --algo $algo --env sb3_hindsight/$env --seed $seed --runs $runs -f $f/$(slug $env) --label $label-$name \
+          --hyperparams critic=$critic learning_rate=$lr critic_learning_rate=$critic_lr bootstrap_cut_short=$bootstrap \
+          include_pursued_goals=$pursued
+      done
+    done
+  done
+  [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || for folder in $f/*/; do sb3-hindsight report "$folder"; done
+}
+
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(search_bitflip8 search_actor_critics search_empty_room search_hpgb_policy_rate search_bs16
   search_bs16_baselines search_floor search_bitflip16_floor search_four_rooms search_bs16_four_rooms search_bs16_floor
-  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced dqn_her)
+  bitflip8 actor_critics bitflip8_b5000 bitflip16 empty_room four_rooms bs16 definitive_floor large_envs_reduced dqn_her
+  episode_ends)
 for part in "${parts[@]}"; do "$part"; done
 # NO_REPORTS=1 skips the reports (when parts run one after another).
 [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || for folder in "$OUT"/*/; do sb3-hindsight report "$folder"; done

@@ -114,6 +114,25 @@ def test_extreme_log_ratios_stay_finite_and_normalised(scale):
     np.testing.assert_allclose(w[0].numpy(), expected_first, atol=1e-6)
 
 
+@pytest.mark.parametrize("per_decision", [True, False])
+def test_overflowing_ordinary_weights_give_no_nan(per_decision):
+    n_episodes, n_goals, horizon = 3, 2, 4
+    log_probs = th.zeros(n_episodes, n_goals, horizon)
+    log_probs[0] = 1000.0  # the ratio overflows float32 from the first action on
+    mask = th.ones(n_episodes, horizon, dtype=th.bool)
+    mask[0, 2:] = False  # padding after the overflowing episode
+    w = hindsight.hindsight_weights(log_probs, th.zeros(n_episodes, horizon), mask, weighted=False, per_decision=per_decision)
+    assert not th.isnan(w).any() and (w[0, :, 2:] == 0).all()
+    assert hindsight.overflowed(w) and not hindsight.overflowed(w[1:])
+    alive = mask.unsqueeze(1).expand(-1, n_goals, -1).clone()
+    alive[0, :, 1] = False  # the relabelled episodes of episode 0 end after its first action
+    rewards = th.zeros(n_episodes, n_goals, horizon)
+    rewards[1:, :, 0] = 1.0  # rewards elsewhere: episode 0's overflowed weights meet only zero rewards
+    terms = hindsight.hpg_return_term(w, rewards, alive)
+    assert th.isfinite(terms).all()
+    np.testing.assert_array_equal(terms[0].numpy(), 0.0)
+
+
 def test_batch_without_reached_goals_gives_zero_finite_gradient():
     n_episodes, n_goals, horizon = 2, 3, 4
     lp = th.randn(n_episodes, n_goals, horizon, requires_grad=True)

@@ -9,7 +9,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.envs import BitFlippingEnv as SB3BitFlippingEnv
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from sb3_hindsight import GCPG, HPG
+from sb3_hindsight import GCPG, HAHC, HPG
 from sb3_hindsight.envs import make_goal_vec_env
 
 th.set_num_threads(1)
@@ -217,6 +217,20 @@ def test_nan_loss_is_refused_and_parameters_unchanged():
     model.prepare_batch = poisoned  # type: ignore[method-assign]
     with pytest.raises(RuntimeError, match="policy loss is nan"):
         model.learn(50, reset_num_timesteps=False)
+    np.testing.assert_array_equal(before, parameters(model))
+
+
+@pytest.mark.parametrize("algo,kwargs", [(HPG, {"weighted": False}), (HAHC, {"weighted_critic_targets": False})])
+def test_overflowing_ordinary_importance_sampling_is_named_and_parameters_unchanged(algo, kwargs):
+    model = algo("MultiInputPolicy", BITS8, seed=0, device="cpu", batch_size=16, policy_kwargs=SMALL, **kwargs)
+    _, callback = model._setup_learn(10**6)
+    model.collect_rollouts(model.env, callback, model.rollout_buffer, 1)
+    with th.no_grad():  # then saturated, near-deterministic policies: ratios across goals of the batch's actions ~exp(1e3)
+        for layer in model.policy.actor.head[::2]:
+            layer.weight.mul_(1e4)
+    before = parameters(model)
+    with pytest.raises(RuntimeError, match=r"overflowed at training batch 1: .*parameters are unchanged; use weighted"):
+        model.train()
     np.testing.assert_array_equal(before, parameters(model))
 
 

@@ -26,7 +26,9 @@
 
 common: &common
   policy: MultiInputPolicy
-  policy_kwargs: "dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')"
+  policy_kwargs: >-
+    dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
   n_eval_episodes: 256
   learning_rate: !!float 5e-4
   critic: mc
@@ -34,6 +36,13 @@ common: &common
   # (critic="expected_sarsa"); the grid worlds ran at 5e-4 / 1e-7, not searched (benchmarks/results/RESULTS.md).
   critic_learning_rate: !!float 1e-7
   max_active_goals: 8
+  critic_steps: 1
+  correct_first_action: false
+  weighted_critic_targets: true
+  # the thesis's rules: V = 0 after every episode's last state; a goal set of achieved goals only
+  bootstrap_cut_short: false
+  include_pursued_goals: false
+  reward_offset: auto
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
   <<: *common

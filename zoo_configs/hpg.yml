@@ -33,12 +33,18 @@
 
 common: &common
   policy: MultiInputPolicy
-  policy_kwargs: "dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal')"
+  policy_kwargs: >-
+    dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
   n_eval_episodes: 256
   learning_rate: !!float 1e-3
   baseline: false
   baseline_learning_rate: !!float 1e-5
   max_active_goals: 8
+  weighted: true
+  per_decision: true
+  importance_weights: true
+  reward_offset: auto
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
   <<: *common
@@ -106,7 +112,9 @@ sb3_hindsight/FourRooms-v0-bs16:
 #   FetchPush:   MultiInputPolicy, 3 hidden layers of 256 tanh units
 sb3_hindsight/MsPacmanGoal-v0: &mspacman
   policy: CnnPolicy
-  policy_kwargs: "dict(net_arch=[], weight_init='glorot')"
+  policy_kwargs: >-
+    dict(net_arch=[], weight_init='glorot',
+    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400
@@ -114,6 +122,10 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   learning_rate: !!float 5e-5
   baseline: false
   max_active_goals: 8
+  weighted: true
+  per_decision: true
+  importance_weights: true
+  reward_offset: auto
 
 sb3_hindsight/MsPacmanGoal-v0-bs16:
   <<: *mspacman
@@ -124,7 +136,9 @@ sb3_hindsight/MsPacmanGoal-v0-bs16:
 
 sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   policy: MultiInputPolicy
-  policy_kwargs: "dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot')"
+  policy_kwargs: >-
+    dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot',
+    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400
@@ -132,6 +146,10 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   learning_rate: !!float 5e-5
   baseline: false
   max_active_goals: 8
+  weighted: true
+  per_decision: true
+  importance_weights: true
+  reward_offset: auto
 
 sb3_hindsight/FetchPushDiscrete-v0-bs16:
   <<: *fetchpush

@@ -16,10 +16,15 @@ from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.vec_env import VecEnv
 
+from sb3_hindsight.common import hindsight
 from sb3_hindsight.common.episode_buffer import (
+    DESIRED_KEY,
     EpisodeBuffer,
     HindsightData,
+    check_finite,
     check_goal_env,
+    check_vectorised,
+    env_name,
     failure_reward,
     goal_env_method,
     hindsight_goals,
@@ -106,6 +111,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self.max_active_goals = max_active_goals
         self.critic_learning_rate = critic_learning_rate
         self.reward_offset = reward_offset
+        # The class's default floor goes into the saved policy_kwargs, so a loaded model keeps the one it trained with.
+        policy_kwargs = {"probability_floor": self._default_probability_floor(), **(policy_kwargs or {})}
         if isinstance(policy, str) and policy in self.policy_aliases:
             # SB3 refuses alias strings other than "MultiInputPolicy" for Dict spaces; ours all take Dict spaces.
             policy = self.policy_aliases[policy]
@@ -145,6 +152,10 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         """``None``, ``"value"`` or ``"q"``: the critic the policy must carry."""
         return None
 
+    def _default_probability_floor(self) -> float:
+        """The policy's ``probability_floor`` when ``policy_kwargs`` does not set it (0: the exact ``log pi``)."""
+        return 0.0
+
     def _setup_model(self) -> None:
         check_goal_env(self.observation_space, self.env)
         self._setup_lr_schedule()
@@ -169,6 +180,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         assert compute_reward is not None, "check_goal_env lets no env without compute_reward through"
         self._compute_reward = compute_reward
         self._compute_terminated = goal_env_method(env, "compute_terminated")
+        self._env_name = env_name(env)
 
     def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
         super().set_env(env, force_reset)
@@ -206,6 +218,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self._reward_offset_value = self._resolve_reward_offset()
         if self._compute_terminated is None:
             self._compute_terminated = self._terminated_from_reward
+        goal_shape = tuple(self.observation_space[DESIRED_KEY].shape or ())  # type: ignore[index]
+        for name, method in (("compute_reward", self._compute_reward), ("compute_terminated", self._compute_terminated)):
+            check_vectorised(method, name, goal_shape, self._last_obs, self._env_name)  # type: ignore[arg-type]
         return total_timesteps, callback
 
     def _terminated_from_reward(self, achieved: np.ndarray, desired: np.ndarray, info: dict) -> np.ndarray:
@@ -253,10 +268,12 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             goal_rewards, goal_alive, goal_bootstrap = relabel(
                 batch, goals, self._compute_reward, self._compute_terminated, offset
             )
+            check_finite(batch, goal_rewards, self._env_name)
         else:
             goals = np.zeros((0, *batch.desired_goals.shape[1:]), dtype=np.float32)
             goal_rewards = np.zeros((batch.n_episodes, 0, batch.actions.shape[1]), dtype=np.float32)
             goal_alive = goal_bootstrap = goal_rewards.astype(bool)
+            check_finite(batch, goal_rewards, self._env_name)
         batch.rewards = (batch.rewards + offset) * batch.action_mask
         return to_torch(batch, goals, goal_rewards, goal_alive, goal_bootstrap, self.device)
 
@@ -276,6 +293,22 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
     def _update(self, data: HindsightData) -> dict[str, float]:
         """Gradient steps on one relabelled batch; returns the values to log."""
         raise NotImplementedError
+
+    def _refuse_overflow(self, values: th.Tensor, what: str, option: str) -> None:
+        """
+        Stop, before any parameter changes, when ordinary importance sampling overflowed.
+
+        :param values: the ordinary weights (or targets built from them).
+        :param what: what they are, for the message.
+        :param option: the setting that gives weighted importance sampling instead.
+        """
+        if hindsight.overflowed(values):
+            raise RuntimeError(
+                f"The {what} overflowed at training batch {self._n_updates + 1}: under some goal a trajectory is more than "
+                f"{th.finfo(values.dtype).max:.0e} times likelier than under the goal it pursued, so its ordinary "
+                f"importance ratio is infinite; the parameters are unchanged; use {option} (weights normalised over the "
+                "batch stay finite)."
+            )
 
     def _step(self, loss: th.Tensor, optimizer: th.optim.Optimizer, name: str) -> float:
         """Back-propagate ``loss`` and step ``optimizer``, refusing non-finite losses before any change."""
@@ -298,7 +331,13 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         return state_dicts, []
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_compute_reward", "_compute_terminated", "_reward_offset_value"]
+        return [
+            *super()._excluded_save_params(),
+            "_compute_reward",
+            "_compute_terminated",
+            "_reward_offset_value",
+            "_env_name",
+        ]
 
     def save(
         self,

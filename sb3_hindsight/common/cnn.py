@@ -50,7 +50,10 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         goal_dim = _flat_dim(observation_space["desired_goal"])
         super().__init__(observation_space, features_dim=state_dim + goal_dim)
         self.state_dim, self.goal_dim = state_dim, goal_dim
-        self._state_ndim = len(observation_space["observation"].shape or ())
+        state_space = observation_space["observation"]
+        # SB3's preprocessing one-hot encodes discrete observations into one trailing dimension
+        one_hot = isinstance(state_space, (spaces.Discrete, spaces.MultiDiscrete))
+        self._state_ndim = 1 if one_hot else len(state_space.shape or ())
 
     def state_features(self, observation: th.Tensor) -> th.Tensor:
         """

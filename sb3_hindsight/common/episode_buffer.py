@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -46,6 +47,70 @@ def check_goal_env(observation_space: spaces.Space, env: VecEnv | None = None) -
             "The environment has no compute_reward(achieved_goal, desired_goal, info) method: hindsight needs it to "
             "relabel rewards (follow the gymnasium-robotics GoalEnv convention)."
         )
+
+
+def env_name(env: VecEnv) -> str:
+    """The id of a VecEnv's environment (its spec's), else the class name of its first sub-env, for messages."""
+    with contextlib.suppress(Exception):
+        spec = env.get_attr("spec", indices=[0])[0]
+        if spec is not None:
+            return str(spec.id)
+    with contextlib.suppress(Exception):
+        return type(env.get_attr("unwrapped", indices=[0])[0]).__name__
+    return type(env).__name__
+
+
+def check_vectorised(method: Callable[..., Any], name: str, goal_shape: tuple[int, ...], sample: dict, env: str) -> None:
+    """
+    Raise a one-sentence error when a GoalEnv method does not return one value per (achieved, desired) pair.
+
+    :param method: ``compute_reward`` or ``compute_terminated``.
+    :param name: its name, for the message.
+    :param goal_shape: the shape of one goal.
+    :param sample: a (batched) reset observation.
+    :param env: the env's name, for the message.
+    """
+    n_pairs = 3
+    achieved = goal_rows(np.repeat(np.asarray(sample[ACHIEVED_KEY])[:1], n_pairs, axis=0), goal_shape)
+    desired = goal_rows(np.repeat(np.asarray(sample[DESIRED_KEY])[:1], n_pairs, axis=0), goal_shape)
+    out = np.asarray(method(achieved, desired, {"time_step": np.arange(1, n_pairs + 1)}))
+    if out.size != n_pairs:
+        raise ValueError(
+            f"{name} of the env {env} returned shape {out.shape} for a batch of {n_pairs} (achieved_goal, desired_goal) "
+            f"pairs of shape {achieved.shape}: hindsight relabels whole batches, so it must be vectorised (one value "
+            "per row, as gymnasium-robotics' GoalEnv)."
+        )
+
+
+def check_finite(batch: EpisodeBatch, goal_rewards: np.ndarray, env: str) -> None:
+    """
+    Raise a one-sentence error, naming the env, the key and the step, when the data of a batch is not finite, or its
+    returns so large that their squares (the critics' losses) overflow float32.
+
+    :param batch: the episodes, as collected.
+    :param goal_rewards: ``[E, G, T]`` the rewards ``compute_reward`` gave the hindsight goals.
+    :param env: the env's name, for the message.
+    """
+    arrays = {f"observation key {key!r}": value for key, value in batch.observations.items()}
+    arrays["the reward of step()"] = batch.rewards
+    arrays["the rewards of compute_reward"] = goal_rewards
+    for what, values in arrays.items():
+        if values.dtype.kind != "f" or bool(np.isfinite(values).all()):
+            continue
+        index = np.argwhere(~np.isfinite(values))[0]
+        episode, step = int(index[0]), int(index[-1] if what.endswith("compute_reward") else index[1])
+        raise ValueError(
+            f"The env {env} gave a non-finite value ({values[tuple(index)]}) in {what} at step {step} of episode {episode}"
+            " of this batch: the batch was not trained on and the parameters are unchanged; check the env."
+        )
+    limit = float(np.sqrt(np.finfo(np.float32).max))
+    for what, values in (("the reward of step()", batch.rewards), ("the rewards of compute_reward", goal_rewards)):
+        if values.size and float(np.abs(values.astype(np.float64)).sum(-1).max()) > limit:
+            index = np.unravel_index(np.argmax(np.abs(values)), values.shape)
+            raise ValueError(
+                f"The env {env} gave {values[index]:.3g} in {what} at step {index[-1]} of episode {index[0]} of this batch:"
+                f" returns beyond {limit:.1e} overflow the float32 squared errors of the critics; rescale the rewards."
+            )
 
 
 def _has_method(env: VecEnv, name: str) -> bool:
@@ -120,7 +185,7 @@ class HindsightData:
     :param actions: ``[E, T]``.
     :param action_mask: ``[E, T]``.
     :param rewards: ``[E, T]`` original-goal rewards.
-    :param goals: ``[G, D]`` the hindsight goal set shared by the batch.
+    :param goals: ``[G, *goal shape]`` the hindsight goal set shared by the batch.
     :param goal_rewards: ``[E, G, T]`` relabelled rewards (cut after the goal is first achieved).
     :param goal_alive: ``[E, G, T]`` actions that belong to each relabelled episode.
     :param goal_bootstrap: ``[E, G, T]`` the last action of each relabelled episode whose data was cut short (see
@@ -144,6 +209,12 @@ class HindsightData:
     @property
     def desired_goals(self) -> th.Tensor:
         return self.observations[DESIRED_KEY][:, 0]
+
+    def goals_per_episode(self) -> th.Tensor:
+        """``[E, G + 1, *goal shape]``: the hindsight goals of the batch, then the goal each episode pursued."""
+        n_episodes = self.actions.shape[0]
+        hindsight_goals = self.goals.unsqueeze(0).expand(n_episodes, *self.goals.shape)
+        return th.cat([hindsight_goals, self.desired_goals.to(self.goals.dtype).unsqueeze(1)], dim=1)
 
 
 class EpisodeBuffer:
@@ -311,6 +382,19 @@ def hindsight_goals(
     return goals.reshape(len(goals), *goal_shape)
 
 
+def goal_rows(goals: np.ndarray, goal_shape: tuple[int, ...]) -> np.ndarray:
+    """
+    Goals as a batch for ``compute_reward`` / ``compute_terminated``: ``[N, *goal_shape]``, scalar (Discrete) goals as
+    ``[N, 1]``, the layout SB3's ``HerReplayBuffer`` passes (a vectorised ``compute_reward`` of a Discrete goal, such
+    as SB3's ``BitFlippingEnv(discrete_obs_space=True)``, reads one goal per row).
+
+    :param goals: any array of goals with ``goal_shape`` as its trailing shape.
+    :param goal_shape: the shape of one goal.
+    :return: the goals, reshaped.
+    """
+    return goals.reshape(-1, *goal_shape) if goal_shape else goals.reshape(-1, 1)
+
+
 def relabel(
     batch: EpisodeBatch,
     goals: np.ndarray,
@@ -349,8 +433,8 @@ def relabel(
     desired = np.broadcast_to(goals[None, :, None], (n_episodes, n_goals, horizon, *goal_shape))
     time_step = np.broadcast_to(np.arange(1, horizon + 1), (n_episodes, n_goals, horizon))
     rows = n_episodes * n_goals * horizon
-    achieved = achieved.reshape(rows, *goal_shape)
-    desired = desired.reshape(rows, *goal_shape)
+    achieved = goal_rows(achieved, goal_shape)
+    desired = goal_rows(desired, goal_shape)
     info = {"time_step": time_step.reshape(rows)}
     rewards = np.asarray(compute_reward(achieved, desired, info), dtype=np.float32).reshape(n_episodes, n_goals, horizon)
     mask = np.broadcast_to(batch.action_mask[:, None], rewards.shape)
@@ -364,9 +448,10 @@ def relabel(
         alive = mask & ~ended_before
         final = np.arange(n_episodes), batch.lengths
         final_info = {"time_step": batch.lengths}
-        reached_own_goal = np.asarray(
-            compute_terminated(batch.achieved_goals[final], batch.desired_goals, final_info), dtype=bool
-        ).reshape(n_episodes)
+        final_achieved, pursued = goal_rows(batch.achieved_goals[final], goal_shape), goal_rows(
+            batch.desired_goals, goal_shape
+        )
+        reached_own_goal = np.asarray(compute_terminated(final_achieved, pursued, final_info), dtype=bool).reshape(n_episodes)
         cut_short = (batch.terminated & reached_own_goal)[:, None, None]
         bootstrap = cut_short & last_action & alive & ~terminated
     rewards = (rewards + reward_offset) * alive
@@ -384,16 +469,25 @@ def failure_reward(observation_space: spaces.Dict, compute_reward: Callable[...,
     """
     achieved = np.asarray(sample[ACHIEVED_KEY])[:1]
     desired_space = observation_space[DESIRED_KEY]
-    candidates = [np.asarray(sample[DESIRED_KEY])[:1]]
+    desired = np.asarray(sample[DESIRED_KEY])[:1]
+    candidates = [desired]
     if isinstance(desired_space, spaces.Box):
         high = np.where(np.isfinite(desired_space.high), desired_space.high, 1e6)
         low = np.where(np.isfinite(desired_space.low), desired_space.low, -1e6)
         candidates += [high[None].astype(desired_space.dtype), low[None].astype(desired_space.dtype)]
-    for desired in candidates:
-        if np.array_equal(desired, achieved):
+    elif isinstance(desired_space, spaces.Discrete):
+        candidates.append((desired - desired_space.start + 1) % desired_space.n + desired_space.start)
+    elif isinstance(desired_space, spaces.MultiBinary):
+        candidates.append(1 - desired)
+    elif isinstance(desired_space, spaces.MultiDiscrete):
+        candidates.append((desired + 1) % desired_space.nvec)
+    goal_shape = tuple(desired_space.shape or ())
+    for candidate in candidates:
+        if np.array_equal(candidate, achieved):
             continue
-        reward = np.asarray(compute_reward(achieved, desired, {"time_step": np.ones(1, dtype=np.int64)}), dtype=np.float64)
-        return float(reward.reshape(-1)[0])
+        info = {"time_step": np.ones(1, dtype=np.int64)}
+        reward = np.asarray(compute_reward(goal_rows(achieved, goal_shape), goal_rows(candidate, goal_shape), info))
+        return float(reward.astype(np.float64).reshape(-1)[0])
     return None
 
 

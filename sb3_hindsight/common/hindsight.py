@@ -69,11 +69,25 @@ def unnormalized_weights(log_rho: th.Tensor, action_mask: th.Tensor) -> th.Tenso
     """
     Ordinary importance sampling: ``rho[i, g, t]`` itself (the ``1/N`` is applied by the loss).
 
+    Unlike the weighted weights these are unbounded: a log-ratio beyond ``log`` of the dtype's largest number gives
+    ``inf`` (see :func:`overflowed`); padded slots are exactly 0, never ``inf * 0``.
+
     :param log_rho: ``[E, G, T]`` log importance ratios.
     :param action_mask: ``[E, T]`` real actions.
     :return: ``[E, G, T]`` ratios, 0 at padded slots.
     """
-    return th.exp(log_rho) * action_mask.unsqueeze(1)
+    return th.exp(log_rho).masked_fill(~action_mask.unsqueeze(1), 0.0)
+
+
+def overflowed(weights: th.Tensor) -> bool:
+    """
+    Whether an importance weight is not finite: ordinary importance sampling's ratio products overflow where one goal
+    makes a trajectory vastly more likely than the goal it pursued.
+
+    :param weights: any weights.
+    :return: ``True`` if some weight is ``inf`` or NaN.
+    """
+    return not bool(th.isfinite(weights).all())
 
 
 def hindsight_weights(
@@ -107,7 +121,7 @@ def hindsight_weights(
     has_actions = action_mask.any(dim=1, keepdim=True)
     log_rho = episode_log_ratio(log_rho)
     weights = normalized_weights(log_rho, has_actions) if weighted else unnormalized_weights(log_rho, has_actions)
-    return weights * mask
+    return weights.expand_as(mask).masked_fill(~mask, 0.0)
 
 
 def reverse_cumsum(values: th.Tensor) -> th.Tensor:
@@ -134,11 +148,13 @@ def weighted_returns(weights: th.Tensor, rewards: th.Tensor) -> th.Tensor:
     """
     The HPG return term of each action: ``sum_{t' >= t} w[i, g, t'] * r_{t'+1}(g)`` (eq. 3.2 / 3.6).
 
+    A zero reward contributes 0 whatever its weight (an overflowed ordinary weight must not turn it into NaN).
+
     :param weights: ``[E, G, T]`` from :func:`hindsight_weights`.
     :param rewards: ``[E, G, T]`` relabelled rewards.
     :return: ``[E, G, T]``.
     """
-    return reverse_cumsum(weights * rewards)
+    return reverse_cumsum(th.where(rewards != 0, weights * rewards, 0.0))
 
 
 def policy_gradient_loss(log_probs: th.Tensor, returns: th.Tensor, mask: th.Tensor) -> th.Tensor:
@@ -171,7 +187,7 @@ def hpg_return_term(weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, ba
     term = weighted_returns(weights, rewards)
     if baseline is not None:
         term = term - weights * baseline.detach()
-    return term * alive
+    return term.masked_fill(~alive, 0.0)
 
 
 def gcpg_return_term(rewards: th.Tensor, action_mask: th.Tensor, baseline: th.Tensor | None = None) -> th.Tensor:
@@ -189,9 +205,7 @@ def gcpg_return_term(rewards: th.Tensor, action_mask: th.Tensor, baseline: th.Te
     return term * action_mask
 
 
-def td_targets(
-    rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None
-) -> th.Tensor:
+def td_targets(rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None) -> th.Tensor:
     """
     One-step TD(0) targets ``r_{t+1} + V(s_{t+1})``, with ``V = 0`` after the last state of an episode unless its
     data was cut short there.
@@ -244,9 +258,7 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
 # Values are indexed by state: ``values[..., t]`` is ``V(s_t, g, t)`` for ``t = 0 .. T`` (``T + 1`` slots, the last
 # one the state after the final action), while rewards and masks are indexed by action as above.
 # ---------------------------------------------------------------------------------------------------------------
-def td_advantages(
-    rewards: th.Tensor, values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None
-) -> th.Tensor:
+def td_advantages(rewards: th.Tensor, values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None) -> th.Tensor:
     """
     The one-step advantage estimate ``r_{t+1}(g) + V(s_{t+1}, g, t+1) - V(s_t, g, t)`` of eq. 3.9.
 
@@ -312,8 +324,8 @@ def hindsight_value_targets(
     ``target = sum_{j >= u} rewards[i, g, j] * rho[i, g, u, j]``): each episode's target is then an unbiased
     estimate for its own state, whereas the weighted target of a small batch is not (with two episodes of which
     one reaches ``g``, the one that does gets up to twice its return). Unlike the weighted targets (at most ``E``
-    times a return), ordinary ones are unbounded: a ratio product that overflows gives an infinite target, which
-    stops training with the critic loss's error rather than a NaN.
+    times a return), ordinary ones are unbounded: a ratio product that overflows gives an infinite target (never a NaN),
+    which HAHC refuses with an error that names it.
 
     :param log_probs: ``[E, G, T]`` log-probabilities under the goals.
     :param original_log_probs: ``[E, T]`` log-probabilities under the original goals.

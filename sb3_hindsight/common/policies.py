@@ -10,7 +10,7 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.preprocessing import preprocess_obs
+from stable_baselines3.common.preprocessing import is_image_space, preprocess_obs
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.common.utils import obs_as_tensor
@@ -113,7 +113,8 @@ class GoalConditionedNetwork(nn.Module):
         Evaluate every state of every episode under every goal of that episode.
 
         :param obs: preprocessed observation dict, each value ``[E, T, ...]``.
-        :param goals: ``[E, G, D]`` goals per episode (the original goal may be one of them).
+        :param goals: ``[E, G, ...]`` preprocessed goals per episode (the original goal may be one of them), each
+            shaped as the preprocessed ``desired_goal``.
         :param time_steps: ``[T]`` scaled time steps of the states (when ``time_input``).
         :return: ``[E, G, T, n_outputs]``.
         """
@@ -123,14 +124,15 @@ class GoalConditionedNetwork(nn.Module):
             state = obs[STATE_KEY].flatten(0, 1)
             state_features = self.features_extractor.state_features(state)  # type: ignore[operator]
             state_features = state_features.reshape(n_episodes, 1, n_steps, -1)
-            features = self.features_extractor.combine(state_features, goals.unsqueeze(2))  # type: ignore[operator]
+            flat_goals = goals.reshape(n_episodes, n_goals, 1, -1)
+            features = self.features_extractor.combine(state_features, flat_goals)  # type: ignore[operator]
             features = features.expand(n_episodes, n_goals, n_steps, features.shape[-1])
         else:
             expanded = {}
             for key, value in obs.items():
                 value = value.unsqueeze(1).expand(n_episodes, n_goals, *value.shape[1:])
                 if key == GOAL_KEY:
-                    value = goals.unsqueeze(2).expand(n_episodes, n_goals, n_steps, goals.shape[-1])
+                    value = goals.unsqueeze(2).expand(n_episodes, n_goals, n_steps, *goals.shape[2:])
                 expanded[key] = value.reshape(n_episodes * n_goals * n_steps, *value.shape[3:])
             features = self.features_extractor(expanded).reshape(n_episodes, n_goals, n_steps, -1)
         if time_steps is not None:
@@ -284,6 +286,13 @@ class GoalConditionedPolicy(BasePolicy):
         self._float_boxes_only = all(
             isinstance(space, spaces.Box) and space.dtype == np.float32 for space in observation_space.spaces.values()
         )
+        # The numpy actor reads raw arrays as float32, which is all SB3's preprocessing does to MultiBinary spaces
+        # and to Boxes other than images (it scales those, and one-hot encodes discrete spaces).
+        self._float_cast_only = all(
+            isinstance(space, spaces.MultiBinary)
+            or (isinstance(space, spaces.Box) and not is_image_space(space, check_channels=False))
+            for space in observation_space.spaces.values()
+        )
         n_actions = int(action_space.n)
 
         self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_actions, self.net_arch, activation_fn)
@@ -326,11 +335,45 @@ class GoalConditionedPolicy(BasePolicy):
         return data
 
     def preprocess(self, obs: PyTorchObs) -> dict[str, th.Tensor]:
-        """Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged)."""
+        """
+        Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged).
+
+        :param obs: raw observation dict, each value ``[*batch, *space shape]`` (any number of batch dimensions).
+        :return: each value ``[*batch, *preprocessed shape]``.
+        """
         if self._float_boxes_only:
             return obs  # type: ignore[return-value]
-        preprocessed = preprocess_obs(obs, self.observation_space, normalize_images=self.normalize_images)
-        return preprocessed  # type: ignore[return-value]
+        assert isinstance(obs, dict) and isinstance(self.observation_space, spaces.Dict)
+        return {key: self._preprocess_space(value, self.observation_space[key]) for key, value in obs.items()}
+
+    def _preprocess_space(self, value: th.Tensor, space: spaces.Space) -> th.Tensor:
+        # SB3's preprocess_obs takes one batch dimension (MultiDiscrete even needs exactly [batch, n]).
+        shape = space.shape or ()
+        batch_shape = value.shape[: value.dim() - len(shape)]
+        flat = preprocess_obs(value.reshape(-1, *shape), space, normalize_images=self.normalize_images)
+        return flat.reshape(*batch_shape, *flat.shape[1:])  # type: ignore[union-attr]
+
+    def preprocess_goals(self, goals: th.Tensor) -> th.Tensor:
+        """
+        Goals as the networks see a ``desired_goal``: preprocessed like it (one-hot, images scaled).
+
+        :param goals: ``[*batch, *goal shape]`` raw goals.
+        :return: ``[*batch, *preprocessed goal shape]``.
+        """
+        if self._float_boxes_only:
+            return goals
+        assert isinstance(self.observation_space, spaces.Dict)
+        return self._preprocess_space(goals, self.observation_space[GOAL_KEY])
+
+    def goal_logits(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
+        """
+        Action logits of every state of every episode under every goal of that episode.
+
+        :param obs: raw observation dict, each value ``[E, T, ...]``.
+        :param goals: ``[E, G, *goal shape]`` raw goals.
+        :return: ``[E, G, T, n_actions]``.
+        """
+        return self.actor.forward_goals(self.preprocess(obs), self.preprocess_goals(goals))
 
     def logits(self, obs: PyTorchObs) -> th.Tensor:
         """Action logits of raw (unprocessed) observations with a leading batch dimension."""
@@ -368,7 +411,9 @@ class GoalConditionedPolicy(BasePolicy):
         # The mirror holds views of the parameters: rebuild it only when the parameters were replaced.
         key = tuple(parameter.data_ptr() for parameter in self.actor.parameters())
         if getattr(self, "_mirror_key", None) != key:
-            self._mirror = NumpyMlpActor.from_network(self.actor, int(self.action_space.n))  # type: ignore[attr-defined]
+            # Spaces that SB3 preprocesses beyond a float cast (one-hot, scaled images) take the torch path.
+            n_actions = int(self.action_space.n)  # type: ignore[attr-defined]
+            self._mirror = NumpyMlpActor.from_network(self.actor, n_actions) if self._float_cast_only else None
             self._mirror_key = key
         if self._mirror is not None and self.device.type == "cpu":
             return self._mirror.sample  # numpy arithmetic: the modules' train/eval mode plays no part
@@ -399,7 +444,7 @@ class GoalConditionedPolicy(BasePolicy):
         ``log pi(a_t | s_t, g)`` for every episode, goal and step in one forward.
 
         :param obs: raw observation dict, each value ``[E, T, ...]`` (the states before each action).
-        :param goals: ``[E, G, D]``.
+        :param goals: ``[E, G, *goal shape]`` raw goals.
         :param actions: ``[E, T]`` action indices.
         :param action_mask: ``[E, T]`` real actions: when given and the padding after shorter episodes is large,
             only the real rows go through the network; padded slots are then 0 (they are masked out downstream).
@@ -407,7 +452,7 @@ class GoalConditionedPolicy(BasePolicy):
         """
         n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
         if action_mask is None or n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
-            log_probs = self.action_log_probs(self.actor.forward_goals(self.preprocess(obs), goals))
+            log_probs = self.action_log_probs(self.goal_logits(obs, goals))
             index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
             return log_probs.gather(-1, index).squeeze(-1)
         # Each real (episode, step) becomes a one-step "episode" with its episode's goals: [R, 1, ...] states.
@@ -426,7 +471,7 @@ class GoalConditionedPolicy(BasePolicy):
         :param goals: ``[E, G, D]``.
         :return: ``[E, G, T, n_actions]``.
         """
-        return th.softmax(self.actor.forward_goals(self.preprocess(obs), goals), dim=-1)
+        return th.softmax(self.goal_logits(obs, goals), dim=-1)
 
     def critic_values(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
         """
@@ -439,7 +484,7 @@ class GoalConditionedPolicy(BasePolicy):
         assert self.critic is not None, "This policy has no critic."
         n_steps = obs[STATE_KEY].shape[1]
         time_steps = th.arange(1, n_steps + 1, device=self.device, dtype=th.float32) * self.time_scale
-        return self.critic.forward_goals(self.preprocess(obs), goals, time_steps)
+        return self.critic.forward_goals(self.preprocess(obs), self.preprocess_goals(goals), time_steps)
 
 
 class CnnGoalConditionedPolicy(GoalConditionedPolicy):

@@ -216,6 +216,85 @@ def model_arguments(algo_class: type) -> set[str] | None:
     return names - set(RESERVED_ARGS)
 
 
+#: What a config means by leaving out one of these hyperparameters: the values the class defaults had when the first
+#: runs were committed, frozen. A run's model gets them, never the class defaults (which can improve), and a config
+#: that states one at this value describes the same run, so it is left out of the run's hashes.
+IMPLICIT_HYPERPARAMS: dict[str, Any] = {
+    "weighted": True,
+    "per_decision": True,
+    "importance_weights": True,
+    "reward_offset": "auto",
+    "critic_steps": 1,
+    "correct_first_action": False,
+    "weighted_critic_targets": True,
+    "bootstrap_cut_short": False,
+    "include_pursued_goals": False,
+}
+#: The same for the policy's keyword arguments (``policy_kwargs``).
+IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
+    "init_std": 0.01,
+    "critic_init_std": None,
+    "time_scale": 1.0,
+    "probability_floor": 0.0,
+}
+
+
+def _without_implicit_keywords(policy_kwargs: str) -> str:
+    """
+    A ``"dict(...)"`` string less its keywords that hold their :data:`IMPLICIT_POLICY_KWARGS` value, the others kept
+    as written (unchanged when there is none, or when the string is not such a call).
+    """
+    try:
+        call = ast.parse(policy_kwargs, mode="eval").body
+    except SyntaxError:
+        return policy_kwargs
+    if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id == "dict") or call.args:
+        return policy_kwargs
+
+    def implicit(keyword: ast.keyword) -> bool:
+        if keyword.arg not in IMPLICIT_POLICY_KWARGS:
+            return False
+        try:
+            return ast.literal_eval(keyword.value) == IMPLICIT_POLICY_KWARGS[keyword.arg]
+        except ValueError:
+            return False
+
+    if not any(implicit(keyword) for keyword in call.keywords):
+        return policy_kwargs
+    kept = [ast.get_source_segment(policy_kwargs, keyword) for keyword in call.keywords if not implicit(keyword)]
+    return f"dict({', '.join(str(segment) for segment in kept)})"
+
+
+def identity_hyperparams(hyperparams: Mapping[str, Any]) -> dict[str, Any]:
+    """
+    The hyperparameters that identify a run: ``hyperparams`` less the values of :data:`IMPLICIT_HYPERPARAMS` and
+    :data:`IMPLICIT_POLICY_KWARGS`.
+
+    :param hyperparams: a config's model arguments
+    :return: a new mapping
+    """
+    identity = {k: v for k, v in hyperparams.items() if not (k in IMPLICIT_HYPERPARAMS and v == IMPLICIT_HYPERPARAMS[k])}
+    if isinstance(identity.get("policy_kwargs"), str):
+        identity["policy_kwargs"] = _without_implicit_keywords(identity["policy_kwargs"])
+    return identity
+
+
+def model_hyperparams(hyperparams: Mapping[str, Any], allowed_args: set[str] | None) -> dict[str, Any]:
+    """
+    The keyword arguments a config gives its model: the stated hyperparameters, the :data:`IMPLICIT_HYPERPARAMS`
+    that the algorithm takes and the config leaves out, and ``policy_kwargs`` evaluated (:func:`policy_kwargs_from_config`)
+    with the :data:`IMPLICIT_POLICY_KWARGS` it leaves out.
+
+    :param hyperparams: a config's model arguments
+    :param allowed_args: the algorithm's argument names (:func:`model_arguments`); ``None``: it takes any
+    :return: keyword arguments for the algorithm's constructor
+    """
+    implicit = {k: v for k, v in IMPLICIT_HYPERPARAMS.items() if allowed_args is None or k in allowed_args}
+    kwargs = {**implicit, **copy.deepcopy(dict(hyperparams))}
+    kwargs["policy_kwargs"] = {**IMPLICIT_POLICY_KWARGS, **(policy_kwargs_from_config(kwargs.get("policy_kwargs")) or {})}
+    return kwargs
+
+
 def _canonical(data: Any) -> str:
     return json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
 
@@ -270,10 +349,14 @@ class RunConfig:
         return cls(**{k: copy.deepcopy(v) for k, v in data.items() if k in cls.__dataclass_fields__})
 
     def setting(self) -> dict[str, Any]:
-        """:return: the config without the seed and descriptive fields (what runs of one setting share)"""
+        """
+        :return: what identifies the runs of one setting: the config without the seed and descriptive fields, its
+            hyperparameters as :func:`identity_hyperparams`
+        """
         data = self.to_dict()
         for key in ("seed", *self.DESCRIPTIVE):
             data.pop(key)
+        data["hyperparams"] = identity_hyperparams(data["hyperparams"])
         return data
 
     def setting_hash(self) -> str:
@@ -281,7 +364,7 @@ class RunConfig:
         return setting_hash(self.to_dict())
 
     def run_hash(self) -> str:
-        """:return: 12 hex digits identifying the run (full resolved config plus seed)"""
+        """:return: 12 hex digits identifying the run (the setting plus seed)"""
         data = self.setting()
         data["seed"] = self.seed
         return hashlib.sha256(_canonical(data).encode()).hexdigest()[:12]
@@ -303,9 +386,12 @@ class RunConfig:
 def setting_hash(config: Mapping[str, Any]) -> str:
     """
     :param config: a resolved config (``RunConfig.to_dict()``) or any plain mapping (e.g. rl-zoo hyperparams)
-    :return: 12 hex digits over the config less ``seed`` and descriptive fields
+    :return: 12 hex digits over the config less ``seed`` and descriptive fields (hyperparameters as
+        :func:`identity_hyperparams`)
     """
     data = {k: v for k, v in config.items() if k not in ("seed", *RunConfig.DESCRIPTIVE)}
+    if isinstance(data.get("hyperparams"), Mapping):
+        data["hyperparams"] = identity_hyperparams(data["hyperparams"])
     return hashlib.sha256(_canonical(data).encode()).hexdigest()[:12]
 
 

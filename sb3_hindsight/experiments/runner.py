@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import yaml
 
-from sb3_hindsight.experiments.config import ConfigError, RunConfig, policy_kwargs_from_config
+from sb3_hindsight.experiments.config import ConfigError, RunConfig, model_arguments, model_hyperparams
 from sb3_hindsight.experiments.metadata import run_metadata
 
 if TYPE_CHECKING:
@@ -116,12 +116,10 @@ def build_model(config: RunConfig, env: Any, tensorboard_log: str | None = None,
     :return: the untrained model
     :raises ConfigError: when the constructor rejects an argument value
     """
-    algos = get_algos()
-    kwargs = dict(config.hyperparams)
-    if "policy_kwargs" in kwargs:
-        kwargs["policy_kwargs"] = policy_kwargs_from_config(kwargs["policy_kwargs"])
+    algo_class = get_algos()[config.algo]
+    kwargs = model_hyperparams(config.hyperparams, model_arguments(algo_class))
     try:
-        return algos[config.algo](
+        return algo_class(
             _resolve_policy(config.policy),
             env,
             seed=config.seed,

@@ -50,10 +50,10 @@ class _ActorCritic(HindsightAlgorithm):
         self,
         policy: str | type[GoalConditionedPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule = 5e-4,
+        learning_rate: float | Schedule = 1e-3,
         batch_size: int = 2,
         critic: str = "mc",
-        critic_learning_rate: float = 5e-4,
+        critic_learning_rate: float = 1e-6,
         critic_steps: int = 1,
         max_active_goals: int | None = None,
         bootstrap_cut_short: bool = True,
@@ -101,9 +101,7 @@ class _ActorCritic(HindsightAlgorithm):
         """``[E, G, T]`` the last actions whose next state's value is bootstrapped, or ``None`` (the thesis's rule)."""
         return data.goal_bootstrap if self.bootstrap_cut_short else None
 
-    def _critic_data(
-        self, data: HindsightData, goals: th.Tensor
-    ) -> tuple[th.Tensor, th.Tensor, th.Tensor, th.Tensor | None]:
+    def _critic_data(self, data: HindsightData, goals: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor, th.Tensor | None]:
         """
         The goals the critic is fit on, with their rewards, relabelled-episode masks and bootstrap slots.
 
@@ -171,8 +169,8 @@ class _ActorCritic(HindsightAlgorithm):
 
     # ----------------------------------------------------------------- update
     def _update(self, data: HindsightData) -> dict[str, float]:
-        n_episodes, n_goals = data.actions.shape[0], data.goals.shape[0]
-        goals = th.cat([data.goals.unsqueeze(0).expand(n_episodes, -1, -1), data.desired_goals.unsqueeze(1)], dim=1)
+        n_goals = data.goals.shape[0]
+        goals = data.goals_per_episode()
         all_log_probs, probs = self._policy_log_probs(data, goals)
         log_probs, original_log_probs = all_log_probs[:, :n_goals], all_log_probs[:, n_goals]
         weights = hindsight.hindsight_weights(log_probs, original_log_probs, data.action_mask)
@@ -210,6 +208,10 @@ class HAC(_ActorCritic):
 
     The critic sees the 1-based time step of each state, raw by default; ``policy_kwargs=dict(time_scale=1 /
     horizon)`` feeds it normalised to ``(0, 1]``.
+
+    The defaults are the best settings the searches found on bit flipping 8 and empty room at batch size 2
+    (``benchmarks/results/RESULTS.md``): policy rate 1e-3 and critic rate 1e-6 (bit flipping 8: HAC_MC 4.55, HAC_B
+    4.57, against 3.40 and 3.04 at the thesis grid's best, 5e-4 / 1e-5).
 
     Logged: ``train/policy_loss``, ``train/critic_loss``, ``train/explained_variance`` (critic predictions
     against their targets before the step), ``train/advantage`` (mean over the relabelled actions),

@@ -32,6 +32,10 @@ class HAHC(_ActorCritic):
     horizon)`` feeds it normalised to ``(0, 1]``. Logged as :class:`~sb3_hindsight.HAC` (the explained variance
     is that of the critic's predictions -- ``V`` or ``Q(s_t, a_t)`` -- against their targets).
 
+    The defaults are the best settings the searches found on bit flipping 8 and empty room at batch size 2
+    (``benchmarks/results/RESULTS.md``): policy rate 1e-3 and critic rate 1e-6 (bit flipping 8's best for
+    ``expected_sarsa``; for ``mc`` 1e-7 scores 4.60 against 4.50, within the seeds' spread, as on empty room).
+
     :param policy: policy alias or class.
     :param env: GoalEnv (VecEnv, env or env id).
     :param learning_rate: policy learning rate.
@@ -62,10 +66,10 @@ class HAHC(_ActorCritic):
         self,
         policy: str | type[GoalConditionedPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule = 5e-4,
+        learning_rate: float | Schedule = 1e-3,
         batch_size: int = 2,
         critic: str = "mc",
-        critic_learning_rate: float = 5e-4,
+        critic_learning_rate: float = 1e-6,
         critic_steps: int = 1,
         max_active_goals: int | None = None,
         bootstrap_cut_short: bool = True,
@@ -98,7 +102,7 @@ class HAHC(_ActorCritic):
             return super()._policy_log_probs(data, goals)
         # One forward over every state, the last included: Expected SARSA needs pi(. | s_{t+1}, g).
         policy = self.policy
-        logits = policy.actor.forward_goals(policy.preprocess(data.observations), goals)
+        logits = policy.goal_logits(data.observations, goals)
         actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*logits.shape[:2], -1, 1)
         log_probs = policy.action_log_probs(logits[:, :, :-1]).gather(-1, actions).squeeze(-1)
         return log_probs, th.softmax(logits.detach(), dim=-1)
@@ -131,6 +135,8 @@ class HAHC(_ActorCritic):
                 self.correct_first_action,
                 self.weighted_critic_targets,
             )
+            if not self.weighted_critic_targets:
+                self._refuse_overflow(targets, "ordinary importance-sampling critic targets", "weighted_critic_targets=True")
             return critic_out[:, :, :-1, 0], targets * alive, alive
         assert probs is not None
         actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*critic_out.shape[:2], -1, 1)

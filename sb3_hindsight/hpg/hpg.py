@@ -23,7 +23,7 @@ class _PolicyGradient(HindsightAlgorithm):
         learning_rate: float | Schedule = 5e-4,
         batch_size: int = 2,
         baseline: bool = False,
-        baseline_learning_rate: float = 5e-4,
+        baseline_learning_rate: float = 1e-5,
         **kwargs: Any,
     ) -> None:
         self.baseline = baseline
@@ -59,6 +59,11 @@ class HPG(_PolicyGradient):
     the goal the episode pursued, normalised over the batch's episodes (eq. 3.6). ``baseline=True``
     subtracts ``w * b(s_t, g, t)`` (eq. 3.4-3.5), with ``b`` fit on the original goals by TD(0).
 
+    The defaults are the best settings the searches found on bit flipping 8 and empty room at batch size 2
+    (``benchmarks/results/RESULTS.md``): policy rate 1e-3, baseline rate 1e-5, and with a baseline the original
+    code's probability floor (``policy_kwargs=dict(probability_floor=1e-12)``; without it HPG+B collapses after
+    learning on empty room, 13.87 against 19.81).
+
     :param policy: policy alias or class.
     :param env: GoalEnv (VecEnv, env or env id).
     :param learning_rate: policy learning rate.
@@ -76,10 +81,10 @@ class HPG(_PolicyGradient):
         self,
         policy: str | type[GoalConditionedPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule = 5e-4,
+        learning_rate: float | Schedule = 1e-3,
         batch_size: int = 2,
         baseline: bool = False,
-        baseline_learning_rate: float = 5e-4,
+        baseline_learning_rate: float = 1e-5,
         max_active_goals: int | None = None,
         weighted: bool = True,
         per_decision: bool = True,
@@ -100,14 +105,19 @@ class HPG(_PolicyGradient):
             **kwargs,
         )
 
+    def _default_probability_floor(self) -> float:
+        return 1e-12 if self.baseline else 0.0
+
     def _update(self, data: HindsightData) -> dict[str, float]:
-        n_episodes, n_goals = data.actions.shape[0], data.goals.shape[0]
-        goals = th.cat([data.goals.unsqueeze(0).expand(n_episodes, -1, -1), data.desired_goals.unsqueeze(1)], dim=1)
+        n_goals = data.goals.shape[0]
+        goals = data.goals_per_episode()
         all_log_probs = self.policy.goal_log_probs(data.states, goals, data.actions, data.action_mask)
         log_probs, original_log_probs = all_log_probs[:, :n_goals], all_log_probs[:, n_goals]
         weights = hindsight.hindsight_weights(
             log_probs, original_log_probs, data.action_mask, self.weighted, self.per_decision, self.importance_weights
         )
+        if not self.weighted:
+            self._refuse_overflow(weights, "ordinary importance weights (weighted=False)", "weighted=True")
         stats = {}
         values = None
         if self.baseline:
@@ -125,7 +135,9 @@ class GCPG(_PolicyGradient):
     """
     Goal-conditional policy gradient (thesis eq. 2.43), optionally with a value baseline (GCPG+B, eq. 2.44).
 
-    The same estimator as :class:`HPG` without hindsight: only the goal each episode pursued.
+    The same estimator as :class:`HPG` without hindsight: only the goal each episode pursued. The defaults are the
+    searches' best on bit flipping 8 (policy rate 5e-4; empty room's 1e-4 is within the seeds' spread of it) and, for
+    GCPG+B, empty room's baseline rate 1e-5 (on bit flipping 8 every GCPG+B setting fails alike).
 
     :param policy: policy alias or class.
     :param env: GoalEnv (VecEnv, env or env id).
