@@ -4,7 +4,8 @@ Greedy evaluation and batch-counting callbacks implementing the thesis protocol 
 A *training batch* is ``batch_size`` complete episodes followed by one update; ``model._n_updates`` counts the
 completed updates. :class:`GreedyEvalCallback` evaluates once before training and after every ``eval_freq``
 updates (and after the last one), running all ``n_eval_episodes`` greedy episodes at once on a VecEnv with one
-sub-env per episode. :class:`StopTrainingAfterNBatches` stops ``learn`` after exactly ``n_batches`` updates.
+sub-env per episode. :class:`StopTrainingAfterNBatches` stops ``learn`` after exactly ``n_batches`` updates
+(what ``learn(n_batches=...)`` of the package's algorithms does by itself).
 Results are written in the format of SB3's :class:`~stable_baselines3.common.callbacks.EvalCallback`
 (``evaluations.npz`` with ``timesteps``, ``results``, ``ep_lengths``, ``successes``), so rl-zoo's plotting
 scripts read them, plus ``batches`` (updates done at each evaluation) and ``metadata`` (JSON text: config,
@@ -303,10 +304,12 @@ class GreedyEvalCallback(BaseCallback):
 
 class StopTrainingAfterNBatches(BaseCallback):
     """
-    Stop ``learn`` once the model has completed exactly ``n_batches`` training batches (updates).
+    Stop ``learn`` once the model has completed exactly ``n_batches`` training batches (updates), for code that calls
+    ``learn`` with a timestep budget of its own, such as rl-zoo. Elsewhere ``learn(n_batches=...)`` is simpler, and it
+    makes learning-rate schedules follow the batches (with this callback they follow the timestep budget).
 
     ``learn`` stops at the first environment step after update ``n_batches``, so that step's transition is
-    collected but never trained on; use ``learn(total_timesteps=<large>, callback=...)``.
+    collected but never trained on; give ``learn`` a timestep budget that training does not reach first.
 
     :param n_batches: number of training batches
     :param verbose: 1 prints a line when training is stopped

@@ -22,6 +22,7 @@ from sb3_hindsight.experiments.config import (
     ConfigError,
     default_config_dir,
     grid_settings,
+    learning_rate_from_config,
     load_config_file,
     model_arguments,
     parse_grid,
@@ -29,7 +30,7 @@ from sb3_hindsight.experiments.config import (
     policy_kwargs_from_config,
     resolve_run_config,
 )
-from sb3_hindsight.experiments.runner import checkpoint_path_for
+from sb3_hindsight.experiments.runner import build_model, checkpoint_path_for, result_metadata, train_into
 
 th.set_num_threads(1)
 
@@ -51,6 +52,8 @@ SUBPROCESS_ENV = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
         (["train", "--algo", "hpg", "--env", ENV, "--variant", "nope"], "no entry"),
         (["train", "--algo", "hpg", "--env", ENV, "--n-batches", "0"], "n_batches must be a positive integer"),
         (["train", "--algo", "hpg", "--env", ENV, *TINY, "max_active_goals=0"], "invalid hyperparameters"),
+        (["train", "--algo", "hpg", "--env", ENV, *TINY, "learning_rate=cos_1e-3"], "neither a number nor rl-zoo's"),
+        (["sweep", "--algo", "hpg", "--env", ENV, *TINY, "--grid", "learning_rate=lin_1e-3,lin_"], "'lin_' is neither"),
     ],
 )
 def test_errors_are_one_sentence_with_exit_code_2(argv, needle, capsys, tmp_path):
@@ -130,6 +133,54 @@ def test_hyperparameter_and_grid_parsing():
     kwargs = policy_kwargs_from_config("dict(net_arch=[256, 256], activation_fn=nn.Tanh)")
     assert kwargs == {"net_arch": [256, 256], "activation_fn": th.nn.Tanh}
     assert policy_kwargs_from_config({"activation_fn": "relu"})["activation_fn"] is th.nn.ReLU
+    schedule = learning_rate_from_config("lin_1e-3")  # rl-zoo's linear schedule
+    assert (schedule(1.0), schedule(0.25), schedule(0.0)) == (pytest.approx(1e-3), pytest.approx(2.5e-4), 0.0)
+    assert learning_rate_from_config(5e-4) == 5e-4
+    with pytest.raises(ConfigError, match="is a string, not a number: in yaml, write !!float 5e-4"):
+        learning_rate_from_config("5e-4")  # yaml reads 5e-4 (no dot) as a string
+
+
+def test_linear_learning_rate_schedule_follows_the_batches(tmp_path, capsys):
+    event_accumulator = pytest.importorskip("tensorboard.backend.event_processing.event_accumulator")
+    argv = ["train", "--algo", "hpg", "--env", ENV, "-f", str(tmp_path / "logs"), "-tb", str(tmp_path / "tb"), *TINY]
+    assert cli.main([*argv, "learning_rate=lin_1e-3"]) == 0
+    (run_dir,) = (tmp_path / "logs" / "hpg").iterdir()
+    assert yaml.safe_load((run_dir / "config.yml").read_text())["config"]["hyperparams"]["learning_rate"] == "lin_1e-3"
+    (tb_run,) = (tmp_path / "tb").glob("*/*")
+    accumulator = event_accumulator.EventAccumulator(str(tb_run))
+    accumulator.Reload()
+    rates = [scalar.value for scalar in accumulator.Scalars("train/learning_rate")]  # the optimiser's, at batch k
+    assert rates == pytest.approx([1e-3 * (1 - k / 4) for k in range(1, 5)])
+    model = sb3_hindsight.HPG.load(run_dir / "model.zip", device="cpu")
+    assert model.policy.optimizer.param_groups[0]["lr"] == 0.0
+
+
+def test_runner_evaluates_as_the_stop_callback_did(tmp_path):
+    # learn(n_batches=...) must evaluate the very points of the callback protocol, so committed results stay reproducible
+    from stable_baselines3.common.callbacks import CallbackList
+
+    from sb3_hindsight.envs import make_goal_vec_env
+    from sb3_hindsight.evaluation import GreedyEvalCallback, StopTrainingAfterNBatches, eval_seed
+
+    env_id = "sb3_hindsight/EmptyRoom-v0"  # a room that learns within 6 batches: results that can differ
+    config = resolve_run_config(
+        "hpg", env_id, n_batches=6, eval_freq=2, n_eval_episodes=8, hyperparams={"learning_rate": 1e-2}
+    )
+    train_into(config, tmp_path, checkpoint_path=None)
+    runner = load_evaluations(tmp_path)
+    model = build_model(config, make_goal_vec_env(env_id, seed=config.seed))
+    evaluation = GreedyEvalCallback(
+        make_goal_vec_env(env_id, n_envs=8, seed=eval_seed(config.seed)),
+        eval_freq=2,
+        n_eval_episodes=8,
+        log_path=tmp_path / "callbacks",
+        metadata=result_metadata(config),
+    )
+    model.learn(total_timesteps=2**62, callback=CallbackList([evaluation, StopTrainingAfterNBatches(6)]))
+    callbacks = load_evaluations(tmp_path / "callbacks")
+    assert list(runner["batches"]) == [0, 2, 4, 6] and len(np.unique(runner["results"])) > 1
+    for key in ("timesteps", "results", "ep_lengths", "successes", "batches", "metadata"):
+        np.testing.assert_array_equal(runner[key], callbacks[key], err_msg=key)
 
 
 def test_config_entries_and_overrides():

@@ -103,6 +103,67 @@ def test_callback_can_stop_training():
     assert model._n_updates == 2
 
 
+class LearningRates(BaseCallback):
+    """Records the policy optimiser's learning rate after each batch (the first entry: before the first batch)."""
+
+    def __init__(self):
+        super().__init__()
+        self.after: dict[int, float] = {}
+
+    def _record(self):
+        self.after[self.model._n_updates] = self.model.policy.optimizer.param_groups[0]["lr"]
+
+    def _on_rollout_start(self):
+        self._record()
+
+    def _on_training_end(self):
+        self._record()
+
+    def _on_step(self):
+        return True
+
+
+def test_learn_n_batches_stops_there_and_schedules_follow_the_batches(tmp_path):
+    def make():
+        return HPG("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL, learning_rate=lambda p: 1e-3 * p)
+
+    class SaveAfterTwoBatches(BaseCallback):
+        def _on_rollout_start(self):
+            if self.model._n_updates == 2:
+                self.model.save(tmp_path / "mid.zip")
+
+        def _on_step(self):
+            return True
+
+    rates = LearningRates()
+    model = make().learn(n_batches=5, callback=[rates, SaveAfterTwoBatches()])
+    assert model._n_updates == 5
+    assert list(rates.after) == [0, 1, 2, 3, 4, 5]
+    for k in range(1, 6):
+        assert rates.after[k] == pytest.approx(1e-3 * (1 - k / 5))
+    # n_batches counts the batches of a loaded model too: a resumed run ends at the same batch, on the same schedule
+    resumed = HPG.load(tmp_path / "mid.zip", env=make_goal_vec_env(BITS8, seed=0), device="cpu")
+    resumed_rates = LearningRates()
+    resumed.learn(n_batches=5, callback=resumed_rates, reset_num_timesteps=False)
+    assert resumed._n_updates == 5 and resumed.num_timesteps == model.num_timesteps
+    assert resumed_rates.after == {k: rates.after[k] for k in (2, 3, 4, 5)}
+    np.testing.assert_array_equal(parameters(resumed), parameters(model))
+    assert resumed.learn(n_batches=5)._n_updates == 5  # the budget is spent: no further batch
+
+
+def test_learn_n_batches_progress_bar_counts_batches(capsys):
+    HPG("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL).learn(n_batches=3, progress_bar=True)
+    assert "3/3" in capsys.readouterr().err
+
+
+def test_learn_needs_a_budget():
+    model = HPG("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL)
+    with pytest.raises(ValueError, match="total_timesteps or n_batches"):
+        model.learn()
+    with pytest.raises(ValueError, match="non-negative"):
+        model.learn(n_batches=-1)
+
+
 @pytest.mark.parametrize("algo,kwargs", [(HPG, {}), (HPG, {"baseline": True}), (GCPG, {"baseline": True})])
 def test_same_seed_same_learning(algo, kwargs):
     runs = [algo("MultiInputPolicy", BITS8, seed=7, device="cpu", policy_kwargs=SMALL, **kwargs).learn(300) for _ in range(2)]

@@ -11,9 +11,9 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 import torch as th
 from gymnasium import spaces
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
-from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hindsight.common.episode_buffer import (
@@ -27,8 +27,12 @@ from sb3_hindsight.common.episode_buffer import (
     to_torch,
 )
 from sb3_hindsight.common.policies import CnnPolicy, GoalConditionedPolicy, MlpPolicy, MultiInputPolicy
+from sb3_hindsight.evaluation import BatchProgressBarCallback
 
 SelfHindsightAlgorithm = TypeVar("SelfHindsightAlgorithm", bound="HindsightAlgorithm")
+
+#: ``learn``'s timestep budget when only ``n_batches`` bounds training.
+UNBOUNDED_TIMESTEPS = 2**62
 
 
 def _make_env(env: GymEnv | str, n_envs: int, seed: int | None) -> GymEnv:
@@ -76,6 +80,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
     policy: GoalConditionedPolicy  # type: ignore[assignment]
     rollout_buffer: EpisodeBuffer  # type: ignore[assignment]
     hindsight: bool = True
+    #: ``learn``'s batch budget while it runs (``None``: the timestep budget alone)
+    _n_batches: int | None = None
 
     def __init__(
         self,
@@ -224,6 +230,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         :return: ``False`` if a callback stopped training.
         """
         assert self._last_obs is not None, "No previous observation was provided"
+        if self._n_batches is not None and self._n_updates >= self._n_batches:
+            return False  # the batch budget is spent: stop before stepping the env again
         callback.on_rollout_start()
         sample_actions = self.policy.action_sampler()  # puts a torch-sampling policy in evaluation mode
         while not rollout_buffer.full:
@@ -293,7 +301,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         return state_dicts, []
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_compute_reward", "_compute_terminated", "_reward_offset_value"]
+        excluded = ["_compute_reward", "_compute_terminated", "_reward_offset_value", "_n_batches"]
+        return [*super()._excluded_save_params(), *excluded]
 
     def save(
         self,
@@ -336,24 +345,63 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             )
         del self._training_state
 
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        if progress_bar and self._n_batches is not None:  # SB3's bar would count env steps toward the unbounded budget
+            if isinstance(callback, list):
+                callbacks = callback
+            elif callback is None:
+                callbacks = []
+            else:
+                callbacks = [callback if isinstance(callback, BaseCallback) else ConvertCallback(callback)]
+            callback, progress_bar = [*callbacks, BatchProgressBarCallback(self._n_batches)], False
+        return super()._init_callback(callback, progress_bar)
+
+    def _update_current_progress_remaining(self, num_timesteps: int, total_timesteps: int) -> None:
+        if self._n_batches is None:
+            super()._update_current_progress_remaining(num_timesteps, total_timesteps)
+            return
+        # As SB3 counts the rollout just collected, the batch about to be trained counts as done.
+        self._current_progress_remaining = 1.0 - (self._n_updates + 1) / self._n_batches
+
     def learn(
         self: SelfHindsightAlgorithm,
-        total_timesteps: int,
-        callback: Any = None,
+        total_timesteps: int | None = None,
+        callback: MaybeCallback = None,
         log_interval: int = 1,
         tb_log_name: str = "run",
         reset_num_timesteps: bool = True,
         progress_bar: bool = False,
+        n_batches: int | None = None,
     ) -> SelfHindsightAlgorithm:
         """
-        Train until ``total_timesteps`` env steps (whole episodes are kept together, so the last batch may end a
-        few steps past the budget).
+        Train until ``total_timesteps`` env steps, or until the model has made ``n_batches`` training batches.
+
+        :param total_timesteps: env steps (whole episodes are kept together, so the last batch may end a few steps
+            past the budget); may be left out when ``n_batches`` is given
+        :param callback: SB3 callback(s) called at every step
+        :param log_interval: batches between two dumps of the logs
+        :param tb_log_name: name of the TensorBoard run
+        :param reset_num_timesteps: count env steps from 0 (``False``: continue a loaded or earlier ``learn``)
+        :param progress_bar: show a progress bar (over batches when ``n_batches`` is given)
+        :param n_batches: stop once the model has made this many training batches in all, those of earlier ``learn``
+            calls and of a loaded model included, so that a run continued from a checkpoint ends at the same batch.
+            Learning-rate schedules then follow the batches: batch ``k`` trains at progress remaining
+            ``1 - k / n_batches``.
+        :return: the trained model
         """
-        return super().learn(
-            total_timesteps=total_timesteps,
-            callback=callback,
-            log_interval=log_interval,
-            tb_log_name=tb_log_name,
-            reset_num_timesteps=reset_num_timesteps,
-            progress_bar=progress_bar,
-        )
+        if total_timesteps is None and n_batches is None:
+            raise ValueError("learn needs total_timesteps or n_batches.")
+        if n_batches is not None and n_batches < 0:
+            raise ValueError(f"n_batches must be a non-negative number of training batches, got {n_batches}.")
+        self._n_batches = n_batches
+        try:
+            return super().learn(
+                total_timesteps=UNBOUNDED_TIMESTEPS if total_timesteps is None else total_timesteps,
+                callback=callback,
+                log_interval=log_interval,
+                tb_log_name=tb_log_name,
+                reset_num_timesteps=reset_num_timesteps,
+                progress_bar=progress_bar,
+            )
+        finally:
+            self._n_batches = None

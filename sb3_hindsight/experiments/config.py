@@ -4,7 +4,8 @@ Experiment configuration: rl-zoo style yaml files, command-line overrides and th
 Config files (``zoo_configs/<algo>.yml``) follow rl-baselines3-zoo's format: a mapping from env id to the
 hyperparameters of that env. Each entry holds
 
-- model constructor arguments (``policy``, ``batch_size``, ``learning_rate``, ``policy_kwargs``, ...), and
+- model constructor arguments (``policy``, ``batch_size``, ``learning_rate``, ``policy_kwargs``, ...; as in rl-zoo,
+  ``learning_rate: lin_<value>`` decreases linearly from ``<value>`` to 0 over the run's batches), and
 - the protocol keys :data:`PROTOCOL_KEYS` (``n_batches``, ``eval_freq``, ``n_eval_episodes``), which are not
   model arguments: ``sb3-hindsight`` and ``python -m sb3_hindsight.experiments.zoo`` turn them into callbacks.
 
@@ -232,7 +233,8 @@ class RunConfig:
     :param eval_freq: training batches between evaluations
     :param n_eval_episodes: episodes per evaluation
     :param policy: policy name or class path
-    :param hyperparams: further model constructor arguments (plain data; ``policy_kwargs`` may be a string)
+    :param hyperparams: further model constructor arguments (plain data; ``policy_kwargs`` and ``learning_rate`` may be
+        strings)
     :param env_kwargs: keyword arguments of the env constructor
     :param n_envs: training sub-envs (rl-zoo's ``n_envs``)
     :param device: torch device
@@ -384,6 +386,7 @@ def resolve_run_config(
     policy = entry.pop("policy", "MultiInputPolicy")
     for name in IGNORED_ZOO_KEYS:
         entry.pop(name, None)
+    learning_rate_from_config(entry.get("learning_rate"))  # a bad schedule name fails here, before any training
     if allowed_args is not None:
         unknown = sorted(set(entry) - allowed_args)
         if unknown:
@@ -406,6 +409,34 @@ def resolve_run_config(
         label=label,
         config_key=key,
     )
+
+
+def learning_rate_from_config(value: Any) -> Any:
+    """
+    Turn a config's ``learning_rate`` into the constructor argument, as rl-zoo does: the string ``"lin_<value>"`` is a
+    schedule that decreases linearly from ``<value>`` at the start of training to 0 after the last batch.
+
+    :param value: a number, a schedule or a ``"lin_<value>"`` string
+    :return: ``value``, or the linear schedule
+    :raises ConfigError: for any other string
+    """
+    if not isinstance(value, str):
+        return value
+    kind, _, initial = value.partition("_")
+    try:
+        start = float(initial) if kind == "lin" else None
+    except ValueError:
+        start = None
+    if start is None:
+        try:
+            float(value)
+        except ValueError:
+            message = f"learning_rate {value!r} is neither a number nor rl-zoo's schedule 'lin_<initial value>'."
+            raise ConfigError(message) from None
+        raise ConfigError(f"learning_rate {value!r} is a string, not a number: in yaml, write !!float {value}.")
+    from stable_baselines3.common.utils import LinearSchedule
+
+    return LinearSchedule(start, 0.0, 1.0)
 
 
 def policy_kwargs_from_config(value: Any) -> dict[str, Any] | None:

@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import yaml
 
-from sb3_hindsight.experiments.config import ConfigError, RunConfig, policy_kwargs_from_config
+from sb3_hindsight.experiments.config import ConfigError, RunConfig, learning_rate_from_config, policy_kwargs_from_config
 from sb3_hindsight.experiments.metadata import run_metadata
 
 if TYPE_CHECKING:
@@ -45,8 +45,6 @@ if TYPE_CHECKING:
 
 #: Files of a finished run folder.
 RUN_FILES = ("model.zip", "config.yml", "evaluations.npz", "summary.json")
-#: ``learn``'s timestep budget; training stops after ``n_batches`` batches long before.
-UNBOUNDED_TIMESTEPS = 2**62
 #: Seconds between two checkpoints of a run in progress (shorter runs write none).
 DEFAULT_CHECKPOINT_INTERVAL_S = 600.0
 
@@ -120,6 +118,8 @@ def build_model(config: RunConfig, env: Any, tensorboard_log: str | None = None,
     kwargs = dict(config.hyperparams)
     if "policy_kwargs" in kwargs:
         kwargs["policy_kwargs"] = policy_kwargs_from_config(kwargs["policy_kwargs"])
+    if "learning_rate" in kwargs:
+        kwargs["learning_rate"] = learning_rate_from_config(kwargs["learning_rate"])
     try:
         return algos[config.algo](
             _resolve_policy(config.policy),
@@ -178,10 +178,10 @@ def train_into(
     :return: the run summary (also written as ``summary.json``)
     """
     import torch as th
-    from stable_baselines3.common.callbacks import CallbackList
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
     from sb3_hindsight.envs import make_goal_vec_env
-    from sb3_hindsight.evaluation import BatchProgressBarCallback, GreedyEvalCallback, StopTrainingAfterNBatches, eval_seed
+    from sb3_hindsight.evaluation import BatchProgressBarCallback, GreedyEvalCallback, eval_seed
     from sb3_hindsight.experiments.checkpoint import RunCheckpointCallback, read_checkpoint
 
     if num_threads > 0:
@@ -219,7 +219,7 @@ def train_into(
         previous_wall, resumed_at = checkpoint["wall_time_s"], [*checkpoint["resumed_at"], checkpoint["n_updates"]]
         if verbose >= 1:
             print(f"{config.run_name()}: continuing from its checkpoint at batch {checkpoint['n_updates']}")
-    callbacks = [evaluation, StopTrainingAfterNBatches(config.n_batches)]
+    callbacks: list[BaseCallback] = [evaluation]
     if checkpoint_path is not None and checkpoint_interval_s is not None:
         callbacks.append(
             RunCheckpointCallback(
@@ -243,7 +243,7 @@ def train_into(
         callbacks.append(BatchProgressBarCallback(config.n_batches, desc=desc, postfix=postfix, position=progress_position))
     start = time.time()
     model.learn(
-        total_timesteps=UNBOUNDED_TIMESTEPS,
+        n_batches=config.n_batches,
         callback=CallbackList(callbacks),
         tb_log_name=f"{config.algo}_{config.run_name()}",
         reset_num_timesteps=checkpoint is None,
