@@ -6,11 +6,14 @@ from __future__ import annotations
 import os
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+#: the script's ``python`` and ``sb3-hindsight`` are this interpreter's, even in a virtual environment never activated
+SCRIPT_PATH = os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")])
 
 
 @pytest.mark.slow
@@ -19,7 +22,7 @@ def test_every_committed_sweep_finds_its_runs():
     out = subprocess.run(
         ["bash", "benchmarks/reproduce.sh"],
         cwd=ROOT,
-        env={**os.environ, "DRY_RUN": "1", "OMP_NUM_THREADS": "1"},
+        env={**os.environ, "PATH": SCRIPT_PATH, "DRY_RUN": "1", "OMP_NUM_THREADS": "1"},
         capture_output=True,
         text=True,
         check=True,
@@ -47,7 +50,7 @@ def test_every_committed_sweep_finds_its_runs():
 def test_analysis_script_dry_run_lists_its_runs_and_trains_nothing(argv, tmp_path):
     script, *args = argv
     out = subprocess.run(
-        ["python", f"benchmarks/{script}", *args, "-f", str(tmp_path / "results"), "--dry-run"],
+        [sys.executable, f"benchmarks/{script}", *args, "-f", str(tmp_path / "results"), "--dry-run"],
         cwd=ROOT,
         capture_output=True,
         text=True,

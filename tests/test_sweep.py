@@ -137,9 +137,7 @@ def stop_process_group(pgid: int, grace: float = 5.0) -> None:
 
 def test_sweep_on_ray_cluster(tmp_path):
     pytest.importorskip("ray")
-    ray_cli = shutil.which("ray")
-    if ray_cli is None:
-        pytest.skip("the ray command is not installed")
+    ray_cli = [sys.executable, "-m", "ray.scripts.scripts"]  # the ray command of this interpreter (which PATH may lack)
     port = free_port()
     temp_dir = tempfile.mkdtemp(prefix="ray-", dir="/tmp")  # short: Ray's unix sockets live below it
     # a private head on loopback: no auth token, no usage stats, every address 127.0.0.1
@@ -151,7 +149,7 @@ def test_sweep_on_ray_cluster(tmp_path):
     }
     head = subprocess.Popen(
         [
-            ray_cli, "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1", "--num-cpus=2",
+            *ray_cli, "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1", "--num-cpus=2",
             "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}",
         ],
         stdout=subprocess.DEVNULL,
