@@ -135,6 +135,18 @@ def stop_process_group(pgid: int, grace: float = 5.0) -> None:
             time.sleep(0.1)
 
 
+def test_sweep_on_private_local_ray(tmp_path):
+    pytest.importorskip("ray")
+    # Ray's default token authentication (the private Ray makes its token under HOME), and a RAY_ADDRESS where no
+    # cluster runs: the private Ray must not try to join it
+    env = {key: value for key, value in SUBPROCESS_ENV.items() if key != "RAY_AUTH_MODE"}
+    env.update(HOME=str(tmp_path), RAY_ADDRESS="127.0.0.1:1")
+    log_folder = tmp_path / "logs"
+    out = run(sweep_command(log_folder, "--backend", "ray", "--workers", "2", seeds=1), timeout=120, env=env)
+    assert "2 runs trained, 0 skipped" in out.stdout
+    assert len(run_dirs(log_folder)) == 2
+
+
 def test_sweep_on_ray_cluster(tmp_path):
     pytest.importorskip("ray")
     ray_cli = [sys.executable, "-m", "ray.scripts.scripts"]  # the ray command of this interpreter (which PATH may lack)

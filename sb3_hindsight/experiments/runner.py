@@ -526,7 +526,7 @@ def run_sweep(
     :param log_folder: results root
     :param workers: parallel runs (default: the usable cores; with Ray and an address: the cluster decides)
     :param backend: ``"process"`` (a local process pool; ``workers=1`` trains in this process) or ``"ray"``
-    :param address: Ray cluster address (implies ``backend="ray"``); ``None`` with Ray starts a local Ray
+    :param address: Ray cluster address (implies ``backend="ray"``); ``None`` with Ray starts a private local Ray
     :param tensorboard_log: TensorBoard root (on the worker's file system)
     :param progress: progress bars over runs (and over batches when training in this process)
     :param verbose: SB3 verbosity
@@ -667,8 +667,8 @@ def _ray_session(address: str | None, workers: int | None, verbose: int) -> Iter
     except ImportError as error:  # pragma: no cover - depends on the environment
         raise RuntimeError('Ray is not installed: pip install "ray[default]" (or use the default process pool).') from error
     kwargs: dict[str, Any] = {"log_to_driver": verbose > 0, "ignore_reinit_error": True}
-    if address is None:
-        kwargs.update(num_cpus=workers, include_dashboard=False)
+    if address is None:  # "local": not RAY_ADDRESS's cluster, nor one that `ray start` left running on this machine
+        kwargs.update(address="local", num_cpus=workers, include_dashboard=False)
     else:
         kwargs["address"] = address
     ray.init(**kwargs)
