@@ -20,6 +20,7 @@ import ast
 import copy
 import difflib
 import hashlib
+import importlib.resources
 import inspect
 import itertools
 import json
@@ -54,11 +55,13 @@ class ConfigError(ValueError):
 
 def default_config_dir() -> Path:
     """
-    :return: the ``zoo_configs`` folder of the source checkout (next to the ``sb3_hindsight`` package), or
-        ``./zoo_configs`` when the package is installed without it
+    :return: the top-level ``zoo_configs`` folder of the source checkout the package runs from (an editable install),
+        else the copy installed inside the package (``sb3_hindsight/zoo_configs``)
     """
-    beside_package = Path(__file__).resolve().parents[2] / "zoo_configs"
-    return beside_package if beside_package.is_dir() else Path.cwd() / "zoo_configs"
+    checkout = Path(__file__).resolve().parents[2]
+    if (checkout / "pyproject.toml").is_file() and (checkout / "zoo_configs").is_dir():
+        return checkout / "zoo_configs"
+    return Path(str(importlib.resources.files("sb3_hindsight") / "zoo_configs"))
 
 
 def default_config_file(algo: str) -> Path:
