@@ -135,11 +135,21 @@ def stop_process_group(pgid: int, grace: float = 5.0) -> None:
             time.sleep(0.1)
 
 
+def test_sweep_on_private_local_ray(tmp_path):
+    pytest.importorskip("ray")
+    # Ray's default token authentication (the private Ray makes its token under HOME), and a RAY_ADDRESS where no
+    # cluster runs: the private Ray must not try to join it
+    env = {key: value for key, value in SUBPROCESS_ENV.items() if key != "RAY_AUTH_MODE"}
+    env.update(HOME=str(tmp_path), RAY_ADDRESS="127.0.0.1:1")
+    log_folder = tmp_path / "logs"
+    out = run(sweep_command(log_folder, "--backend", "ray", "--workers", "2", seeds=1), timeout=120, env=env)
+    assert "2 runs trained, 0 skipped" in out.stdout
+    assert len(run_dirs(log_folder)) == 2
+
+
 def test_sweep_on_ray_cluster(tmp_path):
     pytest.importorskip("ray")
-    ray_cli = shutil.which("ray")
-    if ray_cli is None:
-        pytest.skip("the ray command is not installed")
+    ray_cli = [sys.executable, "-m", "ray.scripts.scripts"]  # the ray command of this interpreter (which PATH may lack)
     port = free_port()
     temp_dir = tempfile.mkdtemp(prefix="ray-", dir="/tmp")  # short: Ray's unix sockets live below it
     # a private head on loopback: no auth token, no usage stats, every address 127.0.0.1
@@ -151,7 +161,7 @@ def test_sweep_on_ray_cluster(tmp_path):
     }
     head = subprocess.Popen(
         [
-            ray_cli, "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1", "--num-cpus=2",
+            *ray_cli, "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1", "--num-cpus=2",
             "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}",
         ],
         stdout=subprocess.DEVNULL,

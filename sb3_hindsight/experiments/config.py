@@ -4,7 +4,8 @@ Experiment configuration: rl-zoo style yaml files, command-line overrides and th
 Config files (``zoo_configs/<algo>.yml``) follow rl-baselines3-zoo's format: a mapping from env id to the
 hyperparameters of that env. Each entry holds
 
-- model constructor arguments (``policy``, ``batch_size``, ``learning_rate``, ``policy_kwargs``, ...), and
+- model constructor arguments (``policy``, ``batch_size``, ``learning_rate``, ``policy_kwargs``, ...; as in rl-zoo,
+  ``learning_rate: lin_<value>`` decreases linearly from ``<value>`` to 0 over the run's batches), and
 - the protocol keys :data:`PROTOCOL_KEYS` (``n_batches``, ``eval_freq``, ``n_eval_episodes``), which are not
   model arguments: ``sb3-hindsight`` and ``python -m sb3_hindsight.experiments.zoo`` turn them into callbacks.
 
@@ -19,6 +20,7 @@ import ast
 import copy
 import difflib
 import hashlib
+import importlib.resources
 import inspect
 import itertools
 import json
@@ -53,11 +55,13 @@ class ConfigError(ValueError):
 
 def default_config_dir() -> Path:
     """
-    :return: the ``zoo_configs`` folder of the source checkout (next to the ``sb3_hindsight`` package), or
-        ``./zoo_configs`` when the package is installed without it
+    :return: the top-level ``zoo_configs`` folder of the source checkout the package runs from (an editable install),
+        else the copy installed inside the package (``sb3_hindsight/zoo_configs``)
     """
-    beside_package = Path(__file__).resolve().parents[2] / "zoo_configs"
-    return beside_package if beside_package.is_dir() else Path.cwd() / "zoo_configs"
+    checkout = Path(__file__).resolve().parents[2]
+    if (checkout / "pyproject.toml").is_file() and (checkout / "zoo_configs").is_dir():
+        return checkout / "zoo_configs"
+    return Path(str(importlib.resources.files("sb3_hindsight") / "zoo_configs"))
 
 
 def default_config_file(algo: str) -> Path:
@@ -282,8 +286,8 @@ def identity_hyperparams(hyperparams: Mapping[str, Any]) -> dict[str, Any]:
 def model_hyperparams(hyperparams: Mapping[str, Any], allowed_args: set[str] | None) -> dict[str, Any]:
     """
     The keyword arguments a config gives its model: the stated hyperparameters, the :data:`IMPLICIT_HYPERPARAMS`
-    that the algorithm takes and the config leaves out, and ``policy_kwargs`` evaluated (:func:`policy_kwargs_from_config`)
-    with the :data:`IMPLICIT_POLICY_KWARGS` it leaves out.
+    that the algorithm takes and the config leaves out, ``policy_kwargs`` evaluated (:func:`policy_kwargs_from_config`)
+    with the :data:`IMPLICIT_POLICY_KWARGS` it leaves out, and ``learning_rate`` as :func:`learning_rate_from_config`.
 
     :param hyperparams: a config's model arguments
     :param allowed_args: the algorithm's argument names (:func:`model_arguments`); ``None``: it takes any
@@ -292,6 +296,8 @@ def model_hyperparams(hyperparams: Mapping[str, Any], allowed_args: set[str] | N
     implicit = {k: v for k, v in IMPLICIT_HYPERPARAMS.items() if allowed_args is None or k in allowed_args}
     kwargs = {**implicit, **copy.deepcopy(dict(hyperparams))}
     kwargs["policy_kwargs"] = {**IMPLICIT_POLICY_KWARGS, **(policy_kwargs_from_config(kwargs.get("policy_kwargs")) or {})}
+    if "learning_rate" in kwargs:
+        kwargs["learning_rate"] = learning_rate_from_config(kwargs["learning_rate"])
     return kwargs
 
 
@@ -311,7 +317,8 @@ class RunConfig:
     :param eval_freq: training batches between evaluations
     :param n_eval_episodes: episodes per evaluation
     :param policy: policy name or class path
-    :param hyperparams: further model constructor arguments (plain data; ``policy_kwargs`` may be a string)
+    :param hyperparams: further model constructor arguments (plain data; ``policy_kwargs`` and ``learning_rate`` may be
+        strings)
     :param env_kwargs: keyword arguments of the env constructor
     :param n_envs: training sub-envs (rl-zoo's ``n_envs``)
     :param device: torch device
@@ -470,6 +477,7 @@ def resolve_run_config(
     policy = entry.pop("policy", "MultiInputPolicy")
     for name in IGNORED_ZOO_KEYS:
         entry.pop(name, None)
+    learning_rate_from_config(entry.get("learning_rate"))  # a bad schedule name fails here, before any training
     if allowed_args is not None:
         unknown = sorted(set(entry) - allowed_args)
         if unknown:
@@ -492,6 +500,34 @@ def resolve_run_config(
         label=label,
         config_key=key,
     )
+
+
+def learning_rate_from_config(value: Any) -> Any:
+    """
+    Turn a config's ``learning_rate`` into the constructor argument, as rl-zoo does: the string ``"lin_<value>"`` is a
+    schedule that decreases linearly from ``<value>`` at the start of training to 0 after the last batch.
+
+    :param value: a number, a schedule or a ``"lin_<value>"`` string
+    :return: ``value``, or the linear schedule
+    :raises ConfigError: for any other string
+    """
+    if not isinstance(value, str):
+        return value
+    kind, _, initial = value.partition("_")
+    try:
+        start = float(initial) if kind == "lin" else None
+    except ValueError:
+        start = None
+    if start is None:
+        try:
+            float(value)
+        except ValueError:
+            message = f"learning_rate {value!r} is neither a number nor rl-zoo's schedule 'lin_<initial value>'."
+            raise ConfigError(message) from None
+        raise ConfigError(f"learning_rate {value!r} is a string, not a number: in yaml, write !!float {value}.")
+    from stable_baselines3.common.utils import LinearSchedule
+
+    return LinearSchedule(start, 0.0, 1.0)
 
 
 def policy_kwargs_from_config(value: Any) -> dict[str, Any] | None:

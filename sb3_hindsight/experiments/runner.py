@@ -45,8 +45,6 @@ if TYPE_CHECKING:
 
 #: Files of a finished run folder.
 RUN_FILES = ("model.zip", "config.yml", "evaluations.npz", "summary.json")
-#: ``learn``'s timestep budget; training stops after ``n_batches`` batches long before.
-UNBOUNDED_TIMESTEPS = 2**62
 #: Seconds between two checkpoints of a run in progress (shorter runs write none).
 DEFAULT_CHECKPOINT_INTERVAL_S = 600.0
 
@@ -176,10 +174,10 @@ def train_into(
     :return: the run summary (also written as ``summary.json``)
     """
     import torch as th
-    from stable_baselines3.common.callbacks import CallbackList
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
     from sb3_hindsight.envs import make_goal_vec_env
-    from sb3_hindsight.evaluation import BatchProgressBarCallback, GreedyEvalCallback, StopTrainingAfterNBatches, eval_seed
+    from sb3_hindsight.evaluation import BatchProgressBarCallback, GreedyEvalCallback, eval_seed
     from sb3_hindsight.experiments.checkpoint import RunCheckpointCallback, read_checkpoint
 
     if num_threads > 0:
@@ -217,7 +215,7 @@ def train_into(
         previous_wall, resumed_at = checkpoint["wall_time_s"], [*checkpoint["resumed_at"], checkpoint["n_updates"]]
         if verbose >= 1:
             print(f"{config.run_name()}: continuing from its checkpoint at batch {checkpoint['n_updates']}")
-    callbacks = [evaluation, StopTrainingAfterNBatches(config.n_batches)]
+    callbacks: list[BaseCallback] = [evaluation]
     if checkpoint_path is not None and checkpoint_interval_s is not None:
         callbacks.append(
             RunCheckpointCallback(
@@ -241,7 +239,7 @@ def train_into(
         callbacks.append(BatchProgressBarCallback(config.n_batches, desc=desc, postfix=postfix, position=progress_position))
     start = time.time()
     model.learn(
-        total_timesteps=UNBOUNDED_TIMESTEPS,
+        n_batches=config.n_batches,
         callback=CallbackList(callbacks),
         tb_log_name=f"{config.algo}_{config.run_name()}",
         reset_num_timesteps=checkpoint is None,
@@ -524,7 +522,7 @@ def run_sweep(
     :param log_folder: results root
     :param workers: parallel runs (default: the usable cores; with Ray and an address: the cluster decides)
     :param backend: ``"process"`` (a local process pool; ``workers=1`` trains in this process) or ``"ray"``
-    :param address: Ray cluster address (implies ``backend="ray"``); ``None`` with Ray starts a local Ray
+    :param address: Ray cluster address (implies ``backend="ray"``); ``None`` with Ray starts a private local Ray
     :param tensorboard_log: TensorBoard root (on the worker's file system)
     :param progress: progress bars over runs (and over batches when training in this process)
     :param verbose: SB3 verbosity
@@ -665,8 +663,8 @@ def _ray_session(address: str | None, workers: int | None, verbose: int) -> Iter
     except ImportError as error:  # pragma: no cover - depends on the environment
         raise RuntimeError('Ray is not installed: pip install "ray[default]" (or use the default process pool).') from error
     kwargs: dict[str, Any] = {"log_to_driver": verbose > 0, "ignore_reinit_error": True}
-    if address is None:
-        kwargs.update(num_cpus=workers, include_dashboard=False)
+    if address is None:  # "local": not RAY_ADDRESS's cluster, nor one that `ray start` left running on this machine
+        kwargs.update(address="local", num_cpus=workers, include_dashboard=False)
     else:
         kwargs["address"] = address
     ray.init(**kwargs)
