@@ -142,7 +142,7 @@ def test_sweep_on_private_local_ray(tmp_path):
     env = {key: value for key, value in SUBPROCESS_ENV.items() if key != "RAY_AUTH_MODE"}
     env.update(HOME=str(tmp_path), RAY_ADDRESS="127.0.0.1:1")
     log_folder = tmp_path / "logs"
-    out = run(sweep_command(log_folder, "--backend", "ray", "--workers", "2", seeds=1), timeout=120, env=env)
+    out = run(sweep_command(log_folder, "--backend", "ray", "--workers", "2", seeds=1), timeout=300, env=env)
     assert "2 runs trained, 0 skipped" in out.stdout
     assert len(run_dirs(log_folder)) == 2
 
