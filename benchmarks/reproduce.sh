@@ -585,7 +585,7 @@ dqn_her() {
 # -pursued puts the pursued goals in the actor's goal set; seeds paired with the definitive rows'.
 episode_ends() {
   local f=benchmarks/results/episode_ends target env seed runs algo critic label lr critic_lr rates variant name bootstrap pursued
-  for target in BitFlipping8-v0:3:${RUNS_ENDS:-10} FourRooms-v0:0:${RUNS_ENDS_FOUR:-5}; do
+  for target in BitFlipping8-v0:3:${RUNS_ENDS:-5} FourRooms-v0:0:${RUNS_ENDS_FOUR:-3}; do
     IFS=: read -r env seed runs <<< "$target"
     for rates in hac:mc:HAC_MC:5e-4:1e-5 hac:td:HAC_B:5e-4:1e-5 hahc:mc:HAHC_MC:1e-3:1e-7 hahc:expected_sarsa:HAHC_B:1e-3:1e-6; do
       IFS=: read -r algo critic label lr critic_lr <<< "$rates"

@@ -147,6 +147,26 @@ def test_bit_flipping_reset(n_bits):
         assert set(goals) == set(itertools.product([0.0, 1.0], repeat=n_bits))
 
 
+@pytest.mark.parametrize("goal", ["uniform", "ones"])
+def test_bit_flipping_random_start_and_fixed_goal(goal):
+    n_bits = 3
+    env = BitFlippingEnv(n_bits, start="uniform", goal=goal)
+    pairs = set()
+    for seed in range(1000):
+        obs, _ = env.reset(seed=seed)
+        start, target = tuple(obs["observation"]), tuple(obs["desired_goal"])
+        assert start != target or goal == "ones"  # a uniform goal differs from the random start
+        pairs.add((start, target))
+    every_state = set(itertools.product([0.0, 1.0], repeat=n_bits))
+    assert {start for start, _ in pairs} == every_state
+    if goal == "ones":
+        assert {target for _, target in pairs} == {(1.0,) * n_bits}
+    else:
+        assert pairs == {(a, b) for a in every_state for b in every_state if a != b}
+    with pytest.raises(ValueError, match="start must be one of"):
+        BitFlippingEnv(n_bits, start="random")
+
+
 @pytest.mark.parametrize("n_bits", [4, 8])
 def test_bit_flipping_flip_action(n_bits):
     env = BitFlippingEnv(n_bits)

@@ -30,6 +30,8 @@ CASES = [
     ("sb3_hindsight/BitFlipping-v0", {"n_bits": 3}),
     ("sb3_hindsight/BitFlipping8-v0", {}),
     ("sb3_hindsight/BitFlipping16-v0", {}),
+    ("sb3_hindsight/BitFlipping-v0", {"n_bits": 5, "start": "uniform"}),
+    ("sb3_hindsight/BitFlipping-v0", {"n_bits": 5, "start": "uniform", "goal": "ones"}),
     ("sb3_hindsight/EmptyRoom-v0", {}),
     ("sb3_hindsight/FourRooms-v0", {}),
     ("sb3_hindsight/FourRooms-v0", {"noise": 1.0}),
@@ -39,7 +41,7 @@ CASES = [
 def _greedy(obs: dict[str, np.ndarray], n_actions: int) -> np.ndarray:
     """A goal-seeking action per env (so that episodes end both ways: success and time limit)."""
     achieved, desired = obs["achieved_goal"], obs["desired_goal"]
-    if n_actions == 4:  # grid: up, down, left, right
+    if achieved.shape[1] == 2:  # grid: up, down, left, right
         (row, col), (goal_row, goal_col) = achieved.T, desired.T
         return np.select([row < goal_row, row > goal_row, col < goal_col], [1, 0, 3], 2)
     diff = achieved != desired
@@ -88,7 +90,7 @@ def test_vec_env_matches_dummy_vec_env(env_id, env_kwargs, seed):
     assert seen["success"] > 0 and (seen["time_limit"] > 0 or "BitFlipping" in env_id), seen
 
 
-@pytest.mark.parametrize("env_id, env_kwargs", [CASES[1], CASES[4]])
+@pytest.mark.parametrize("env_id, env_kwargs", [CASES[1], CASES[6]])
 def test_vec_env_reseed_midway(env_id, env_kwargs):
     """``seed()`` takes effect at the next ``reset()`` (once), exactly like a freshly built VecEnv."""
     vec_env = make_goal_vec_env(env_id, n_envs=4, seed=0, env_kwargs=env_kwargs)

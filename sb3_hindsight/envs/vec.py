@@ -285,7 +285,7 @@ class BitFlippingVecEnv(GoalVecEnv):
 
     :param n_envs: number of sub-envs.
     :param env_class: the single-env class (default ``BitFlippingEnv``).
-    :param env_kwargs: ``n_bits`` (default 8), ``render_mode``.
+    :param env_kwargs: ``n_bits`` (default 8), ``start``, ``goal``, ``render_mode``.
     """
 
     env_class = BitFlippingEnv
@@ -298,9 +298,9 @@ class BitFlippingVecEnv(GoalVecEnv):
         self._goal = np.zeros((n_envs, self.n_bits), dtype=np.float32)
 
     def _reset_indices(self, indices: np.ndarray, rngs: list[np.random.Generator]) -> None:
-        sample = self.template.sample_goal
-        self._goal[indices] = np.stack([sample(rng) for rng in rngs])
-        self._state[indices] = 0.0
+        starts, goals = zip(*(self.template.sample_episode(rng) for rng in rngs), strict=True)
+        self._state[indices] = np.stack(starts)
+        self._goal[indices] = np.stack(goals)
 
     def _advance(self, actions: np.ndarray) -> np.ndarray:
         flipped = 1.0 - self._state[self._arange, actions]
