@@ -69,8 +69,13 @@ def test_relabelled_rewards_match_the_env_one_pair_at_a_time(variant):
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_batched_log_probs_match_one_state_and_goal_at_a_time(variant):
-    model = HAC("MultiInputPolicy", sb3_env(variant), batch_size=3, seed=2, policy_kwargs=SMALL)
+@pytest.mark.parametrize("relative_goal", [False, True])
+@pytest.mark.parametrize("policy", ["MultiInputPolicy", "CnnPolicy"])
+def test_batched_log_probs_match_one_state_and_goal_at_a_time(variant, relative_goal, policy):
+    if policy == "CnnPolicy" and variant != "image":
+        pytest.skip("the CNN needs image observations")
+    policy_kwargs = {**SMALL, "relative_goal": relative_goal}
+    model = HAC(policy, sb3_env(variant), batch_size=3, seed=2, policy_kwargs=policy_kwargs)
     model.learn(30)
     _, callback = model._setup_learn(10**6, reset_num_timesteps=False)
     model.collect_rollouts(model.env, callback, model.rollout_buffer, 1)
@@ -100,12 +105,28 @@ def test_the_numpy_actor_serves_only_float_vector_observations(variant):
     assert vector.policy._mirror is not None
 
 
-def test_the_numpy_actor_equals_the_torch_actor_on_multibinary_observations():
+@pytest.mark.parametrize("relative_goal", [False, True])
+def test_the_numpy_actor_equals_the_torch_actor_on_multibinary_observations(relative_goal):
     env = sb3_env("vector", n_envs=5)
-    model = HPG("MultiInputPolicy", env, seed=0, policy_kwargs={"net_arch": [32, 32]})
+    model = HPG("MultiInputPolicy", env, seed=0, policy_kwargs={"net_arch": [32, 32], "relative_goal": relative_goal})
     model.learn(64)  # trained weights, not the near-zero initial ones
     obs = env.reset()
     assert obs["observation"].dtype != np.float32
     with th.no_grad():
         expected = model.policy.logits({key: th.as_tensor(value) for key, value in obs.items()}).numpy()
     np.testing.assert_allclose(model.policy._mirror.logits(obs), expected, rtol=1e-5, atol=1e-6)
+
+
+def test_the_relative_goal_input_is_the_goal_its_difference_from_the_achieved_goal_and_its_magnitude():
+    model = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs={**SMALL, "relative_goal": True})
+    obs = {
+        "observation": th.tensor([[1.0, 0.0, 1.0, 0.0]]),
+        "achieved_goal": th.tensor([[1.0, 0.0, 1.0, 0.0]]),
+        "desired_goal": th.tensor([[1.0, 1.0, 0.0, 0.0]]),
+    }
+    features = model.policy.actor.features_extractor(obs)
+    expected = [1, 0, 1, 0] + [1, 1, 0, 0] + [0, 1, -1, 0] + [0, 1, 1, 0]
+    assert features.tolist() == [[float(x) for x in expected]]
+    assert model.policy.critic is None and model.policy.actor.head[0].in_features == 16
+    saved = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs={**SMALL, "relative_goal": True})
+    assert saved.policy._get_constructor_parameters()["relative_goal"] is True

@@ -35,7 +35,8 @@ common: &common
   policy: MultiInputPolicy
   policy_kwargs: >-
     dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    probability_floor=0.0)
   n_eval_episodes: 256
   learning_rate: !!float 1e-3
   baseline: false
@@ -114,7 +115,8 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   policy: CnnPolicy
   policy_kwargs: >-
     dict(net_arch=[], weight_init='glorot',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    probability_floor=0.0)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400
@@ -138,7 +140,8 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   policy: MultiInputPolicy
   policy_kwargs: >-
     dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, probability_floor=0.0)
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    probability_floor=0.0)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400

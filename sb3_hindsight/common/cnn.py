@@ -4,12 +4,15 @@ Both extractors split the (state, goal) input of a policy or value network in tw
 
 - ``state_features(observation)``: everything that depends on the state only (the conv stack for images,
   a flatten for vectors), computed once per state;
-- ``combine(state_features, desired_goal)``: joins the goal, broadcasting over leading dimensions, so one call
-  evaluates every state under every goal (e.g. ``[E, 1, T, F]`` with ``[E, G, 1, D]`` gives ``[E, G, T, out]``).
+- ``combine(state_features, desired_goal, achieved_goal)``: joins the goal, broadcasting over leading dimensions,
+  so one call evaluates every state under every goal (e.g. ``[E, 1, T, F]`` with ``[E, G, 1, D]`` gives
+  ``[E, G, T, out]``).
 
-``forward(obs)`` is ``combine(state_features(obs["observation"]), obs["desired_goal"])``. The ``achieved_goal``
-is ignored: the networks' input is (state, goal). Extractors receive observations preprocessed by SB3 (uint8
-images already divided by 255); a raw uint8 image is divided by 255 here.
+``forward(obs)`` is ``combine(state_features(obs["observation"]), obs["desired_goal"], obs["achieved_goal"])``.
+By default the networks' input is (state, goal) and the ``achieved_goal`` is ignored; with ``relative_goal=True``
+the goal part is :func:`goal_inputs`, the goal beside its difference from the state's achieved goal and that
+difference's magnitude (the goal and achieved goal of a GoalEnv share a space). Extractors receive observations
+preprocessed by SB3 (uint8 images already divided by 255); a raw uint8 image is divided by 255 here.
 """
 
 from __future__ import annotations
@@ -38,18 +41,37 @@ def _join_shapes(state_features: th.Tensor, desired_goal: th.Tensor) -> tuple[in
     return tuple(max(a, b) for a, b in zip(state_batch, goal_batch, strict=True))
 
 
+def goal_inputs(desired_goal: th.Tensor, achieved_goal: th.Tensor | None) -> th.Tensor:
+    """
+    The goal part of a network's input: ``desired_goal`` alone, or with ``achieved_goal`` the concatenation
+    ``[g, g - ag, |g - ag|]`` (broadcasting their leading dimensions).
+
+    :param desired_goal: ``[*batch_g, D]`` flat (preprocessed) goals.
+    :param achieved_goal: ``[*batch_a, D]`` flat (preprocessed) achieved goals of the states, or ``None``.
+    :return: ``[*batch_g, D]``, or ``[*broadcast(batch_g, batch_a), 3 D]``.
+    """
+    if achieved_goal is None:
+        return desired_goal
+    desired_goal, achieved_goal = th.broadcast_tensors(desired_goal, achieved_goal.to(desired_goal.dtype))
+    difference = desired_goal - achieved_goal
+    return th.cat([desired_goal, difference, difference.abs()], dim=-1)
+
+
 class GoalMlpExtractor(BaseFeaturesExtractor):
     """
-    ``concat(flatten(observation), desired_goal)`` for vector envs (no layers: the policy's MLP follows).
+    ``concat(flatten(observation), goal part)`` for vector envs (no layers: the policy's MLP follows); the goal part is
+    the goal, or with ``relative_goal`` :func:`goal_inputs`.
 
     :param observation_space: GoalEnv ``spaces.Dict`` observation space.
+    :param relative_goal: add ``g - achieved_goal`` and its magnitude to the input.
     """
 
-    def __init__(self, observation_space: spaces.Dict) -> None:
+    def __init__(self, observation_space: spaces.Dict, relative_goal: bool = False) -> None:
         state_dim = _flat_dim(observation_space["observation"])
         goal_dim = _flat_dim(observation_space["desired_goal"])
-        super().__init__(observation_space, features_dim=state_dim + goal_dim)
+        super().__init__(observation_space, features_dim=state_dim + goal_dim * (3 if relative_goal else 1))
         self.state_dim, self.goal_dim = state_dim, goal_dim
+        self.relative_goal = relative_goal
         state_space = observation_space["observation"]
         # SB3's preprocessing one-hot encodes discrete observations into one trailing dimension
         one_hot = isinstance(state_space, (spaces.Discrete, spaces.MultiDiscrete))
@@ -63,14 +85,16 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         batch_shape = observation.shape[: observation.dim() - self._state_ndim]
         return observation.reshape(*batch_shape, self.state_dim).float()
 
-    def combine(self, state_features: th.Tensor, desired_goal: th.Tensor) -> th.Tensor:
+    def combine(self, state_features: th.Tensor, desired_goal: th.Tensor, achieved_goal: th.Tensor | None = None) -> th.Tensor:
         """
         :param state_features: ``[*batch_s, state_dim]``.
         :param desired_goal: ``[*batch_g, goal_dim]``, ``batch_g`` broadcastable with ``batch_s``.
-        :return: ``[*broadcast(batch_s, batch_g), state_dim + goal_dim]``.
+        :param achieved_goal: ``[*batch_s, goal_dim]`` the states' achieved goals (read with ``relative_goal``).
+        :return: ``[*broadcast(batch_s, batch_g), features_dim]``.
         """
-        shape = _join_shapes(state_features, desired_goal)
-        return th.cat([state_features.expand(*shape, -1), desired_goal.to(state_features.dtype).expand(*shape, -1)], dim=-1)
+        goal = goal_inputs(desired_goal.to(state_features.dtype), achieved_goal if self.relative_goal else None)
+        shape = _join_shapes(state_features, goal)
+        return th.cat([state_features.expand(*shape, -1), goal.expand(*shape, -1)], dim=-1)
 
     def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
         """
@@ -79,7 +103,10 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         """
         # One concatenation of 2-D inputs (the acting hot path: one call per env step).
         state = observations["observation"].flatten(1)
-        return th.cat([state, observations["desired_goal"].flatten(1).to(state.dtype)], dim=1).float()
+        goal = observations["desired_goal"].flatten(1).to(state.dtype)
+        if self.relative_goal:
+            goal = goal_inputs(goal, observations["achieved_goal"].flatten(1))
+        return th.cat([state, goal], dim=1).float()
 
 
 class GoalCnnExtractor(BaseFeaturesExtractor):
@@ -94,9 +121,11 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
 
     :param observation_space: GoalEnv ``spaces.Dict`` whose ``observation`` is a channel-first image Box.
     :param features_dim: width of the three dense layers (the extractor's output size).
+    :param relative_goal: join :func:`goal_inputs` (the goal, its difference from the achieved goal and that
+        difference's magnitude) instead of the goal alone.
     """
 
-    def __init__(self, observation_space: spaces.Dict, features_dim: int = 256) -> None:
+    def __init__(self, observation_space: spaces.Dict, features_dim: int = 256, relative_goal: bool = False) -> None:
         super().__init__(observation_space, features_dim)
         image_shape = observation_space["observation"].shape or ()
         if len(image_shape) != 3:
@@ -114,7 +143,8 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
         with th.no_grad():
             self.n_flatten = int(self.cnn(th.zeros(1, *self.image_shape)).shape[1])
         self.goal_dim = _flat_dim(observation_space["desired_goal"])
-        self.joint = nn.Linear(self.n_flatten + self.goal_dim, features_dim)
+        self.relative_goal = relative_goal
+        self.joint = nn.Linear(self.n_flatten + self.goal_dim * (3 if relative_goal else 1), features_dim)
         self.dense = nn.Sequential(
             nn.Linear(features_dim, features_dim), nn.Tanh(), nn.Linear(features_dim, features_dim), nn.Tanh()
         )
@@ -137,17 +167,19 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
         features = self.cnn(observation.reshape(-1, *self.image_shape).float())
         return features.reshape(*batch_shape, self.n_flatten)
 
-    def combine(self, state_features: th.Tensor, desired_goal: th.Tensor) -> th.Tensor:
+    def combine(self, state_features: th.Tensor, desired_goal: th.Tensor, achieved_goal: th.Tensor | None = None) -> th.Tensor:
         """
         Join the goal with the conv features and apply the three dense layers.
 
         :param state_features: ``[*batch_s, n_flatten]`` from :meth:`state_features`.
         :param desired_goal: ``[*batch_g, goal_dim]``, ``batch_g`` broadcastable with ``batch_s``.
+        :param achieved_goal: ``[*batch_s, goal_dim]`` the states' achieved goals (read with ``relative_goal``).
         :return: ``[*broadcast(batch_s, batch_g), features_dim]``.
         """
         weight = self.joint.weight
         state_part = F.linear(state_features, weight[:, : self.n_flatten], self.joint.bias)
-        goal_part = F.linear(desired_goal.to(state_part.dtype), weight[:, self.n_flatten :])
+        goal = goal_inputs(desired_goal.to(state_part.dtype), achieved_goal if self.relative_goal else None)
+        goal_part = F.linear(goal, weight[:, self.n_flatten :])
         return self.dense(th.tanh(state_part + goal_part))
 
     def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
@@ -155,4 +187,5 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
         :param observations: preprocessed observation dict, batch ``[N]``.
         :return: ``[N, features_dim]``.
         """
-        return self.combine(self.state_features(observations["observation"]), observations["desired_goal"].flatten(1))
+        state_features = self.state_features(observations["observation"])
+        return self.combine(state_features, observations["desired_goal"].flatten(1), observations["achieved_goal"].flatten(1))

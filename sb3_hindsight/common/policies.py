@@ -20,6 +20,7 @@ from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
 
 GOAL_KEY = "desired_goal"
 STATE_KEY = "observation"
+ACHIEVED_KEY = "achieved_goal"
 
 
 def init_weights(module: nn.Module, weight_init: str, init_std: float) -> None:
@@ -125,7 +126,8 @@ class GoalConditionedNetwork(nn.Module):
             state_features = self.features_extractor.state_features(state)  # type: ignore[operator]
             state_features = state_features.reshape(n_episodes, 1, n_steps, -1)
             flat_goals = goals.reshape(n_episodes, n_goals, 1, -1)
-            features = self.features_extractor.combine(state_features, flat_goals)  # type: ignore[operator]
+            achieved = obs[ACHIEVED_KEY].reshape(n_episodes, 1, n_steps, -1)
+            features = self.features_extractor.combine(state_features, flat_goals, achieved)  # type: ignore[operator]
             features = features.expand(n_episodes, n_goals, n_steps, features.shape[-1])
         else:
             expanded = {}
@@ -150,6 +152,7 @@ class NumpyMlpActor:
 
     :param layers: ``("linear", weight, bias)`` and ``("activation", function, None)`` steps of the head.
     :param n_actions: number of actions.
+    :param relative_goal: the input holds the goal's difference from the achieved goal and its magnitude too.
     """
 
     ACTIVATIONS: ClassVar[dict[type[nn.Module], Callable[[np.ndarray], np.ndarray]]] = {
@@ -157,9 +160,10 @@ class NumpyMlpActor:
         nn.ReLU: lambda x: np.maximum(x, 0, out=x),
     }
 
-    def __init__(self, layers: list[tuple[str, Any, Any]], n_actions: int) -> None:
+    def __init__(self, layers: list[tuple[str, Any, Any]], n_actions: int, relative_goal: bool = False) -> None:
         self.layers = layers
         self.n_actions = n_actions
+        self.relative_goal = relative_goal
 
     @classmethod
     def from_network(cls, network: GoalConditionedNetwork, n_actions: int) -> NumpyMlpActor | None:
@@ -175,12 +179,16 @@ class NumpyMlpActor:
                 layers.append(("activation", cls.ACTIVATIONS[type(layer)], None))
             else:
                 return None
-        return cls(layers, n_actions)
+        return cls(layers, n_actions, network.features_extractor.relative_goal)
 
     def logits(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         """Action logits of raw numpy observations of a VecEnv, ``[n_envs, n_actions]``."""
         n_rows = len(obs[GOAL_KEY])
-        x = np.concatenate([obs[STATE_KEY].reshape(n_rows, -1), obs[GOAL_KEY].reshape(n_rows, -1)], axis=1, dtype=np.float32)
+        parts = [obs[STATE_KEY].reshape(n_rows, -1), obs[GOAL_KEY].reshape(n_rows, -1)]
+        if self.relative_goal:
+            difference = parts[1].astype(np.float32) - obs[ACHIEVED_KEY].reshape(n_rows, -1)
+            parts += [difference, np.abs(difference)]
+        x = np.concatenate(parts, axis=1, dtype=np.float32)
         for kind, first, second in self.layers:
             if kind == "linear":
                 x = x @ first
@@ -226,6 +234,9 @@ class GoalConditionedPolicy(BasePolicy):
     :param critic_learning_rate: learning rate of the critic's optimiser.
     :param time_scale: the critic sees the 1-based time step times ``time_scale`` (1: raw, as the original
         code; ``1 / horizon``: normalised).
+    :param relative_goal: the actor and the critic see, beside the raw state and goal, the goal's elementwise
+        difference from the state's achieved goal and that difference's magnitude (for the package's MLP and CNN
+        extractors; a GoalEnv's goal and achieved goal share a space, so this holds for any of them).
     :param probability_floor: the updates use ``log(pi(a|s,g) + probability_floor)`` (0: the exact ``log pi``
         of the thesis's equations). The original HPG code adds 1e-12: an action a goal's policy already rules out
         then gets no gradient, where the exact ``log pi`` keeps pushing it down whenever its return term is
@@ -256,14 +267,22 @@ class GoalConditionedPolicy(BasePolicy):
         critic_net_arch: list[int] | None = None,
         critic_learning_rate: float = 1e-3,
         time_scale: float = 1.0,
+        relative_goal: bool = False,
         probability_floor: float = 0.0,
         use_sde: bool = False,
     ) -> None:
+        extractor_kwargs = dict(features_extractor_kwargs or {})
+        if relative_goal:
+            if features_extractor_class not in (GoalMlpExtractor, GoalCnnExtractor):
+                raise ValueError(
+                    f"relative_goal needs the package's GoalMlpExtractor or GoalCnnExtractor, got {features_extractor_class}."
+                )
+            extractor_kwargs["relative_goal"] = True
         super().__init__(
             observation_space,
             action_space,
             features_extractor_class,
-            features_extractor_kwargs or {},
+            extractor_kwargs,
             optimizer_class=optimizer_class,
             optimizer_kwargs=optimizer_kwargs,
             normalize_images=normalize_images,
@@ -281,6 +300,7 @@ class GoalConditionedPolicy(BasePolicy):
         self.critic_kind = critic
         self.critic_learning_rate = critic_learning_rate
         self.time_scale = time_scale
+        self.relative_goal = relative_goal
         self.probability_floor = probability_floor
         # preprocess_obs only casts float Boxes to float: skip it for them (it runs once per env step).
         self._float_boxes_only = all(
@@ -330,8 +350,10 @@ class GoalConditionedPolicy(BasePolicy):
             critic_net_arch=self.critic_net_arch,
             critic_learning_rate=self.critic_learning_rate,
             time_scale=self.time_scale,
+            relative_goal=self.relative_goal,
             probability_floor=self.probability_floor,
         )
+        data["features_extractor_kwargs"] = {k: v for k, v in self.features_extractor_kwargs.items() if k != "relative_goal"}
         return data
 
     def preprocess(self, obs: PyTorchObs) -> dict[str, th.Tensor]:

@@ -239,6 +239,7 @@ IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
     "init_std": 0.01,
     "critic_init_std": None,
     "time_scale": 1.0,
+    "relative_goal": False,
     "probability_floor": 0.0,
 }
 
