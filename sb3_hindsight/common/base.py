@@ -276,12 +276,11 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             goal_rewards, goal_alive, goal_bootstrap = relabel(
                 batch, goals, self._compute_reward, self._compute_terminated, offset
             )
-            check_finite(batch, goal_rewards, self._env_name)
         else:
             goals = np.zeros((0, *batch.desired_goals.shape[1:]), dtype=np.float32)
             goal_rewards = np.zeros((batch.n_episodes, 0, batch.actions.shape[1]), dtype=np.float32)
             goal_alive = goal_bootstrap = goal_rewards.astype(bool)
-            check_finite(batch, goal_rewards, self._env_name)
+        check_finite(batch, goal_rewards, self._env_name)
         batch.rewards = (batch.rewards + offset) * batch.action_mask
         return to_torch(batch, goals, goal_rewards, goal_alive, goal_bootstrap, self.device)
 
@@ -324,7 +323,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         if not np.isfinite(value):
             raise RuntimeError(
                 f"The {name} is {value} at training batch {self._n_updates + 1}: the update was skipped and the "
-                "parameters are unchanged; lower the learning rate (or check the env's rewards for NaN/inf)."
+                "parameters are unchanged; the batch's data was finite, so the optimiser diverged: lower the learning rate."
             )
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
