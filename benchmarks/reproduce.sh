@@ -592,7 +592,8 @@ episode_ends() {
       [ "$env" = BitFlipping8-v0 ] || [ "$algo" = hac ] || lr=5e-4 critic_lr=1e-7  # four rooms' HAHC rates
       for variant in bootstrap:True:False pursued:False:True bootstrap-pursued:True:True; do
         IFS=: read -r name bootstrap pursued <<< "$variant"
-        [ "$env" = BitFlipping8-v0 ] || [ "$name" = bootstrap-pursued ] || continue
+        # four rooms (200 s a run): both changes together, Monte-Carlo critics only
+        [ "$env" = BitFlipping8-v0 ] || { [ "$name" = bootstrap-pursued ] && [ "$critic" = mc ]; } || continue
         sweep --algo $algo --env sb3_hindsight/$env --seed $seed --runs $runs -f $f/$(slug $env) --label $label-$name \
           --hyperparams critic=$critic learning_rate=$lr critic_learning_rate=$critic_lr bootstrap_cut_short=$bootstrap \
           include_pursued_goals=$pursued

@@ -1,14 +1,16 @@
-"""Run identity: a run is what its config states (plus the frozen implicit values), never what the class defaults are."""
+"""Run identity: a run is what its config states (plus frozen implicit values), never the class defaults, which learn."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+import pytest
 import torch as th
 
-from sb3_hindsight import ALGOS, HAC, HPG
+from sb3_hindsight import ALGOS, HAC, HAHC, HPG
 from sb3_hindsight.envs import make_goal_vec_env
+from sb3_hindsight.evaluation import eval_seed, evaluate_greedy
 from sb3_hindsight.experiments.config import (
     IMPLICIT_HYPERPARAMS,
     IMPLICIT_POLICY_KWARGS,
@@ -92,3 +94,19 @@ def test_committed_runs_keep_their_identity():
         summary = json.loads(path.read_text())
         config = RunConfig.from_dict(summary["config"])
         assert path.parent.name == config.run_name() and summary["setting_hash"] == config.setting_hash(), path
+
+
+@pytest.mark.parametrize(
+    "algo,kwargs,least",
+    [
+        (HPG, {"baseline": True}, 3.3),
+        (HAC, {"critic": "mc"}, 4.0),
+        (HAHC, {"critic": "mc"}, 4.3),
+        (HAHC, {"critic": "expected_sarsa"}, 4.3),
+    ],
+)
+def test_the_defaults_are_settings_that_learn(algo, kwargs, least):
+    # The classes' earlier defaults (rates 5e-4, no floor, the thesis's episode ends) score 2.7, 3.1, 1.7 and 1.2 here.
+    model = algo("MultiInputPolicy", ENV, seed=5, **kwargs).learn(n_batches=300)
+    returns, _, _ = evaluate_greedy(model, make_goal_vec_env(ENV, n_envs=256, seed=eval_seed(5)))
+    assert returns.mean() >= least
