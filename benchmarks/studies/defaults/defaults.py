@@ -73,6 +73,8 @@ def main() -> None:
     parser.add_argument("--out", required=True, help="JSON file of the results")
     args = parser.parse_args()
     th.set_num_threads(1)
+    config = {"env_id": args.env, "n_batches": args.n_batches, "n_eval_episodes": 256, "old_defaults": repr(OLD_DEFAULTS)}
+    provenance = json.loads(to_json(run_metadata(config)))  # the code as it starts, not as it ends
     runs = []
     for label, algo, estimator in ESTIMATORS:
         for defaults in ("old", "new"):
@@ -83,10 +85,9 @@ def main() -> None:
             ]
             returns = [r["mean_return"] for r in scores]
             print(f"{label:8s} {defaults} defaults: greedy return {np.mean(returns):.2f} ± {np.std(returns):.2f}", flush=True)
-    config = {"env_id": args.env, "n_batches": args.n_batches, "n_eval_episodes": 256, "old_defaults": repr(OLD_DEFAULTS)}
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps({**json.loads(to_json(run_metadata(config))), "runs": runs}, indent=2) + "\n")
+    out.write_text(json.dumps({**provenance, "runs": runs}, indent=2) + "\n")
 
 
 if __name__ == "__main__":

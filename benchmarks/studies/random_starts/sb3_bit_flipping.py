@@ -54,13 +54,14 @@ def main() -> None:
     args = parser.parse_args()
     th.set_num_threads(1)
     hyperparams = eval(args.hyperparams, {"dict": dict, "nn": nn, "th": th})  # noqa: S307 - rl-zoo's convention
+    config = {"algo": args.algo, "n_bits": args.n_bits, "steps": args.steps, "hyperparams": args.hyperparams}
+    provenance = json.loads(to_json(run_metadata(config)))  # the code as it starts, not as it ends
     for seed in args.seeds:
         env = DummyVecEnv([lambda: BitFlippingEnv(n_bits=args.n_bits, max_steps=args.n_bits)])
         start = time.perf_counter()
         model = ALGOS[args.algo]("MultiInputPolicy", env, seed=seed, **hyperparams).learn(args.steps)
         successes = greedy_successes(model, args.n_bits)
-        config = {"algo": args.algo, "n_bits": args.n_bits, "steps": args.steps, "hyperparams": args.hyperparams}
-        record = {**json.loads(to_json(run_metadata(config, seed))), "successes": successes}
+        record = {**provenance, "seed": seed, "successes": successes}
         record["seconds"] = time.perf_counter() - start
         print(f"{args.algo} {args.hyperparams} seed {seed}: {successes} / 100 ({record['seconds']:.0f} s)", flush=True)
         with Path(args.out).open("a") as out:
