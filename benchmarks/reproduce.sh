@@ -584,7 +584,7 @@ dqn_her() {
 # -bootstrap bootstraps V where a relabelled episode's data was cut short (the episode ended at the goal it pursued),
 # -pursued puts the pursued goals in the actor's goal set; seeds paired with the definitive rows'.
 episode_ends() {
-  local f=benchmarks/results/episode_ends target env seed runs algo critic label lr critic_lr rates variant name bootstrap pursued
+  local f=benchmarks/results/episode_ends target env seed runs n algo critic label lr critic_lr rates variant name bootstrap pursued
   for target in BitFlipping8-v0:3:${RUNS_ENDS:-5} FourRooms-v0:0:${RUNS_ENDS_FOUR:-3}; do
     IFS=: read -r env seed runs <<< "$target"
     for rates in hac:mc:HAC_MC:5e-4:1e-5 hac:td:HAC_B:5e-4:1e-5 hahc:mc:HAHC_MC:1e-3:1e-7 hahc:expected_sarsa:HAHC_B:1e-3:1e-6; do
@@ -592,15 +592,21 @@ episode_ends() {
       [ "$env" = BitFlipping8-v0 ] || [ "$algo" = hac ] || lr=5e-4 critic_lr=1e-7  # four rooms' HAHC rates
       for variant in bootstrap:True:False pursued:False:True bootstrap-pursued:True:True; do
         IFS=: read -r name bootstrap pursued <<< "$variant"
-        # four rooms (200 s a run): both changes together, Monte-Carlo critics only
+        # four rooms (about 30 min a run): both changes together, Monte-Carlo critics only
         [ "$env" = BitFlipping8-v0 ] || { [ "$name" = bootstrap-pursued ] && [ "$critic" = mc ]; } || continue
-        sweep --algo $algo --env sb3_hindsight/$env --seed $seed --runs $runs -f $f/$(slug $env) --label $label-$name \
+        # HAC_MC's single changes at 10 seeds: bootstrap's gain over the thesis rule is the largest
+        case $env:$label-$name in BitFlipping8-v0:HAC_MC-bootstrap | BitFlipping8-v0:HAC_MC-pursued) n=10 ;; *) n=$runs ;; esac
+        sweep --algo $algo --env sb3_hindsight/$env --seed $seed --runs $n -f $f/$(slug $env) --label $label-$name \
           --hyperparams critic=$critic learning_rate=$lr critic_learning_rate=$critic_lr bootstrap_cut_short=$bootstrap \
           include_pursued_goals=$pursued
       done
     done
   done
-  [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || for folder in $f/*/; do sb3-hindsight report "$folder"; done
+  [ -n "${NO_REPORTS:-}${DRY_RUN:-}" ] || {
+    for folder in $f/*/; do sb3-hindsight report "$folder"; done
+    python benchmarks/episode_ends.py $f/bitflipping8 $OUT/bitflip8 --env sb3_hindsight/BitFlipping8-v0 --out $f/bitflipping8/paired.md
+    python benchmarks/episode_ends.py $f/fourrooms $OUT/fourrooms --env sb3_hindsight/FourRooms-v0 --out $f/fourrooms/paired.md
+  }
 }
 
 slug() { basename "$1" -v0 | tr '[:upper:]' '[:lower:]'; }
