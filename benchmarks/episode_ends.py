@@ -64,7 +64,7 @@ def paired_rows(ends: list[Run], rules: list[Run]) -> list[dict[str, Any]]:
                 {
                     "row": row,
                     "variant": variant,
-                    "rates": dict(zip(RATE_KEYS, rates.pop())),
+                    "rates": dict(zip(RATE_KEYS, rates.pop(), strict=True)),
                     "seeds": seeds,
                     "rule": np.array([rule[s] for s in seeds]),
                     "variant_scores": np.array([scores[s] for s in seeds]),
