@@ -14,7 +14,9 @@
 #
 # Learning rates come from the searches under benchmarks/results/search/ (a subset of the thesis grid R1/R3;
 # see benchmarks/results/RESULTS.md). Seeds: as many as CPU time allowed on a 2-core machine, marked in the
-# tables; the thesis used 20 definitive runs per cell.
+# tables; the thesis used 20 definitive runs per cell. A definitive cell whose setting a search ran starts after the
+# search's seeds (--seed 3 after a 3-seed search, --seed 2 after a 2-seed one; at any budget, since a longer run of a
+# seed trains on the shorter run's batches first), so no definitive run repeats a search run (tests/test_seeds.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-benchmarks/results/definitive}
@@ -28,8 +30,10 @@ bitflip8() {
   local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS:-20}
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3
   sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=5e-4
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
+  sweep --algo hpg --env $env --runs "$runs" -f $f --seed 3 --hyperparams baseline=True learning_rate=1e-3 \
+    baseline_learning_rate=1e-5
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed 3 --hyperparams baseline=True learning_rate=5e-4 \
+    baseline_learning_rate=1e-4
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams importance_weights=False learning_rate=1e-3 --label HPG-noIS
   # PyTorch's default initialisation instead of the thesis's truncated normal (std 0.01): see RESULTS.md.
   sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-3 "$TORCH_INIT" --label HPG-torchinit
@@ -40,15 +44,18 @@ actor_critics() {
   # Rates from search_actor_critics: HAC within the thesis's grid for HAC (R1: critic rates down to 1e-5), HAHC within
   # R3 (down to 1e-7). The -critic1e-6 rows are HAC with a critic rate outside R1, the best of our wider grid.
   local env=sb3_hindsight/BitFlipping8-v0 f=$OUT/bitflip8 runs=${RUNS_AC:-10}
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-7
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=1e-3 \
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=mc learning_rate=5e-4 \
+    critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=td learning_rate=5e-4 \
+    critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=mc learning_rate=1e-3 \
+    critic_learning_rate=1e-7
+  sweep --algo hahc --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=expected_sarsa learning_rate=1e-3 \
     critic_learning_rate=1e-6
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6 \
-    --label HAC_MC-critic1e-6
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=1e-3 critic_learning_rate=1e-6 \
-    --label HAC_B-critic1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=mc learning_rate=1e-3 \
+    critic_learning_rate=1e-6 --label HAC_MC-critic1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=td learning_rate=1e-3 \
+    critic_learning_rate=1e-6 --label HAC_B-critic1e-6
 }
 
 # HPG+B / GCPG / GCPG+B / HAC rates: bit flipping 8's search for bit flipping 16, empty room's for both grid worlds (within
@@ -67,35 +74,42 @@ bitflip16() {
     critic_learning_rate=1e-6
 }
 
-# Both grid worlds, every algorithm of the thesis tables (batch size 2). $4: HPG's policy rate.
+# Both grid worlds, every algorithm of the thesis tables (batch size 2). $4: HPG's policy rate; $5: the labels whose
+# setting this env's search ran (3 seeds), which start at seed 3.
 grid_world() {
-  local env=$1 f=$2 runs=$3 hpg_rate=${4:-1e-3}
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=$hpg_rate
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams learning_rate=1e-4
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-7
-  sweep --algo hahc --env $env --runs "$runs" -f $f --hyperparams critic=expected_sarsa learning_rate=5e-4 \
+  local env=$1 f=$2 runs=$3 hpg_rate=${4:-1e-3} searched=" ${5:-} "
+  seed() { case "$searched" in *" $1 "*) echo 3 ;; *) echo 0 ;; esac; }
+  sweep --algo hpg --env $env --runs "$runs" -f $f --seed "$(seed HPG)" --hyperparams learning_rate=$hpg_rate
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed "$(seed GCPG)" --hyperparams learning_rate=1e-4
+  sweep --algo hahc --env $env --runs "$runs" -f $f --seed "$(seed HAHC_MC)" --hyperparams critic=mc learning_rate=5e-4 \
     critic_learning_rate=1e-7
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-4 baseline_learning_rate=1e-5
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
+  sweep --algo hahc --env $env --runs "$runs" -f $f --seed "$(seed HAHC_B)" --hyperparams critic=expected_sarsa \
+    learning_rate=5e-4 critic_learning_rate=1e-7
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed "$(seed GCPG+B)" --hyperparams baseline=True learning_rate=1e-4 \
+    baseline_learning_rate=1e-5
+  sweep --algo hpg --env $env --runs "$runs" -f $f --seed "$(seed HPG+B)" --hyperparams baseline=True learning_rate=1e-3 \
+    baseline_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed "$(seed HAC_MC)" --hyperparams critic=mc learning_rate=5e-4 \
+    critic_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed "$(seed HAC_B)" --hyperparams critic=td learning_rate=5e-4 \
+    critic_learning_rate=1e-5
 }
 
 empty_room() {
   local env=sb3_hindsight/EmptyRoom-v0 f=$OUT/emptyroom
-  grid_world $env $f ${RUNS_GRID:-10}
+  grid_world $env $f ${RUNS_GRID:-10} 1e-3 "HPG GCPG GCPG+B HPG+B HAC_MC HAC_B"
   # Outside R1 (the searches' best): not run as definitive cells yet (CPU time); RUNS_GRID_EXTRA=5 runs them.
   local runs=${RUNS_GRID_EXTRA:-0}
   [ "$runs" -gt 0 ] || return 0
-  sweep --algo hpg --env $env --runs "$runs" -f $f --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-6 \
-    --label HPG+B-baseline1e-6
-  sweep --algo hac --env $env --runs "$runs" -f $f --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6 \
-    --label HAC_MC-critic1e-6
+  sweep --algo hpg --env $env --runs "$runs" -f $f --seed 3 --hyperparams baseline=True learning_rate=1e-3 \
+    baseline_learning_rate=1e-6 --label HPG+B-baseline1e-6
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed 3 --hyperparams critic=mc learning_rate=1e-3 \
+    critic_learning_rate=1e-6 --label HAC_MC-critic1e-6
 }
 
 four_rooms() {
   # HPG at search_four_rooms's rate
-  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} 1e-4
+  grid_world sb3_hindsight/FourRooms-v0 $OUT/fourrooms ${RUNS_FOUR:-10} 1e-4 HPG
 }
 
 # Batch size 16 (HPG/GCPG family), at the rates of search_bs16 / search_bs16_baselines (bit flipping 8, empty room),
@@ -107,27 +121,31 @@ bs16() {
   local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
   local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
   # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
-  # of GCPG+B:of HPG+B-floor:HPG+B-floor policy rate (HPG's and HPG+B's policy rate is 1e-3 everywhere)
-  local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_8:5e-4
-    EmptyRoom-v0:emptyroom:1e-3:1e-5:1e-4:$runs:$runs_b:$runs_b:0:-
-    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_16:1e-3
-    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:$runs_b:$runs_b:$floor_four:1e-4"
-  local target env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr
+  # of GCPG+B:of HPG+B-floor:HPG+B-floor policy rate:first seeds of HPG,GCPG,GCPG+B,HPG+B,HPG+B-floor (after the seeds
+  # of a search of that setting; HPG's and HPG+B's policy rate is 1e-3 everywhere)
+  local targets="BitFlipping8-v0:bitflip8:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_8:5e-4:3,3,3,3,2
+    EmptyRoom-v0:emptyroom:1e-3:1e-5:1e-4:$runs:$runs_b:$runs_b:0:-:3,3,3,3,0
+    BitFlipping16-v0:bitflip16:1e-3:1e-5:1e-5:$runs:$runs_b:$runs_b:$floor_16:1e-3:0,0,0,0,2
+    FourRooms-v0:fourrooms:5e-4:1e-5:1e-4:$runs:$runs_b:$runs_b:$floor_four:1e-4:0,3,3,0,2"
+  local target env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr seeds
+  local s_hpg s_gcpg s_gcpg_b s_hpg_b s_floor
   for target in $targets; do
-    IFS=: read -r env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr <<< "$target"
+    IFS=: read -r env folder gcpg_lr hpg_b gcpg_b n runs_hpg_b runs_gcpg_b runs_floor floor_lr seeds <<< "$target"
+    IFS=, read -r s_hpg s_gcpg s_gcpg_b s_hpg_b s_floor <<< "$seeds"
     env=sb3_hindsight/$env
-    sweep --algo hpg --env $env --batch-size 16 --runs "$n" -f $OUT/$folder --hyperparams learning_rate=1e-3
-    sweep --algo gcpg --env $env --batch-size 16 --runs "$n" -f $OUT/$folder --hyperparams learning_rate=$gcpg_lr
-    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs_gcpg_b" -f $OUT/$folder --hyperparams baseline=True \
-      learning_rate=$gcpg_lr baseline_learning_rate=$gcpg_b
-    [ "$runs_hpg_b" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_hpg_b" -f $OUT/$folder \
-      --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=$hpg_b
-    [ "$runs_floor" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_floor" -f $OUT/$folder \
-      --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=$floor_lr \
+    sweep --algo hpg --env $env --batch-size 16 --runs "$n" --seed $s_hpg -f $OUT/$folder --hyperparams learning_rate=1e-3
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$n" --seed $s_gcpg -f $OUT/$folder \
+      --hyperparams learning_rate=$gcpg_lr
+    sweep --algo gcpg --env $env --batch-size 16 --runs "$runs_gcpg_b" --seed $s_gcpg_b -f $OUT/$folder \
+      --hyperparams baseline=True learning_rate=$gcpg_lr baseline_learning_rate=$gcpg_b
+    [ "$runs_hpg_b" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_hpg_b" --seed $s_hpg_b \
+      -f $OUT/$folder --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=$hpg_b
+    [ "$runs_floor" -eq 0 ] || sweep --algo hpg --env $env --batch-size 16 --runs "$runs_floor" --seed $s_floor \
+      -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=$floor_lr \
       baseline_learning_rate=$hpg_b
   done
   # Bit flipping 16's HPG+B-floor at a baseline rate below R1, the best of search_bs16_floor: no decline after the peak
-  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --batch-size 16 --runs "$floor_16" -f $OUT/bitflip16 \
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --batch-size 16 --runs "$floor_16" --seed 2 -f $OUT/bitflip16 \
     --label HPG+B-floor-baseline1e-6 --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=1e-3 \
     baseline_learning_rate=1e-6
 }
@@ -286,15 +304,15 @@ search_bs16_four_rooms() {
   # GCPG+B's baseline rate at the selected 5e-4 (selects 1e-4)
   sweep --algo gcpg --env $env --batch-size 16 --runs "$runs" -f $f --hyperparams baseline=True learning_rate=5e-4 \
     --grid baseline_learning_rate=1e-3,1e-4,1e-5
-  # HPG+B-floor's policy rate at bit flipping 8's baseline 1e-5, 2 seeds (15-20 min per run); 1e-3's seeds 0-1 are
-  # definitive/'s (same run hash)
+  # HPG+B-floor's policy rate at bit flipping 8's baseline 1e-5, 2 seeds (15-20 min per run; definitive/ runs 1e-3 from
+  # seed 2 on)
   sweep --algo hpg --env $env --batch-size 16 --runs ${RUNS_SEARCH_FLOOR_FOUR:-2} -f $f --label HPG+B-floor \
     --hyperparams baseline=True "$FLOOR_POLICY" baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
 }
 
 # Batch size 16: HPG+B-floor's policy rate on the bit flipping envs at bit flipping 8's baseline 1e-5, then the
-# baseline rate on them and four rooms, 2 seeds (bit flipping 16: 8-15 min per run, four rooms 13-16; bit flipping
-# 16's 1e-3 seeds 0-1 are definitive/'s, same run hash)
+# baseline rate on them and four rooms, 2 seeds (bit flipping 16: 8-15 min per run, four rooms 13-16; definitive/ runs
+# the selected settings from seed 2 on)
 search_bs16_floor() {
   local env
   for env in sb3_hindsight/BitFlipping8-v0 sb3_hindsight/BitFlipping16-v0; do
@@ -416,8 +434,8 @@ search_bitflip16_floor() {
     sweep --algo hac --env $env --runs "$runs" -f $f --label $label-floor --hyperparams critic=$critic "$FLOOR_POLICY" \
       learning_rate=$lr critic_learning_rate=$critic_lr
   done
-  # HPG+B-floor's and HAHC_B-floor's policy rates at bit flipping 8's 5e-4 / 1e-3 (seeds 0-1 there are definitive/'s
-  # and the critic search's, same run hash): HPG+B-floor keeps 5e-4, HAHC_B-floor selects 1e-4
+  # HPG+B-floor's and HAHC_B-floor's policy rates at bit flipping 8's 5e-4 / 1e-3 (HAHC_B-floor's 1e-3 seeds 0-1 are the
+  # critic search's, same run hash): HPG+B-floor keeps 5e-4, HAHC_B-floor selects 1e-4
   sweep --algo hpg --env $env --runs "$runs" -f $f --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
     baseline_learning_rate=1e-5 --grid learning_rate=1e-3,5e-4,1e-4
   # and HPG+B-floor's baseline rate at the selected 5e-4 (1e-5 is in the sweep above): 1e-4, not bit flipping 8's 1e-5
@@ -430,20 +448,24 @@ search_bitflip16_floor() {
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor and HAC-floor rows at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr mc_lr n mc_rate td_rate
-  # env:results folder:policy rate:HAC_MC's policy rate:runs:HAC_MC critic rate:HAC_B critic rate
-  for target in BitFlipping8-v0:bitflip8:5e-4:5e-4:$runs:1e-5:1e-5 EmptyRoom-v0:emptyroom:1e-3:1e-3:$runs:1e-5:1e-5 \
-    BitFlipping16-v0:bitflip16:5e-4:1e-4:$other:1e-5:1e-4 FourRooms-v0:fourrooms:1e-3:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5; do
-    IFS=: read -r env folder lr mc_lr n mc_rate td_rate <<< "$target"
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr mc_lr n mc_rate td_rate seeds
+  local s_hpg_b s_mc s_td
+  # env:results folder:policy rate:HAC_MC's policy rate:runs:HAC_MC critic rate:HAC_B critic rate:first seeds of
+  # HPG+B-floor,HAC_MC-floor,HAC_B-floor (after the seeds of a search of that setting)
+  for target in BitFlipping8-v0:bitflip8:5e-4:5e-4:$runs:1e-5:1e-5:3,3,3 \
+    EmptyRoom-v0:emptyroom:1e-3:1e-3:$runs:1e-5:1e-5:3,3,3 BitFlipping16-v0:bitflip16:5e-4:1e-4:$other:1e-5:1e-4:2,2,2 \
+    FourRooms-v0:fourrooms:1e-3:1e-3:${RUNS_FLOOR_FOUR:-10}:1e-5:1e-5:3,0,0; do
+    IFS=: read -r env folder lr mc_lr n mc_rate td_rate seeds <<< "$target"
+    IFS=, read -r s_hpg_b s_mc s_td <<< "$seeds"
     env=sb3_hindsight/$env
-    sweep --algo hpg --env $env --runs $n -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" \
-      learning_rate=$lr baseline_learning_rate=1e-5
-    sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_MC-floor --hyperparams critic=mc "$FLOOR_POLICY" \
-      learning_rate=$mc_lr critic_learning_rate=$mc_rate
-    sweep --algo hac --env $env --runs $n -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td "$FLOOR_POLICY" \
-      learning_rate=$lr critic_learning_rate=$td_rate
+    sweep --algo hpg --env $env --runs $n --seed $s_hpg_b -f $OUT/$folder --label HPG+B-floor --hyperparams baseline=True \
+      "$FLOOR_POLICY" learning_rate=$lr baseline_learning_rate=1e-5
+    sweep --algo hac --env $env --runs $n --seed $s_mc -f $OUT/$folder --label HAC_MC-floor --hyperparams critic=mc \
+      "$FLOOR_POLICY" learning_rate=$mc_lr critic_learning_rate=$mc_rate
+    sweep --algo hac --env $env --runs $n --seed $s_td -f $OUT/$folder --label HAC_B-floor --hyperparams critic=td \
+      "$FLOOR_POLICY" learning_rate=$lr critic_learning_rate=$td_rate
   done
-  local b5000="--runs ${RUNS_B5000:-10} -f $OUT/bitflip8-b5000 --n-batches 5000 --eval-freq 50"
+  local b5000="--runs ${RUNS_B5000:-10} --seed 3 -f $OUT/bitflip8-b5000 --n-batches 5000 --eval-freq 50"
   sweep --algo hpg --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HPG+B-floor-b5000 \
     --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-5
   sweep --algo hac --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HAC_MC-floor-b5000 \
@@ -451,15 +473,16 @@ definitive_floor() {
   sweep --algo hac --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HAC_B-floor-b5000 \
     --hyperparams critic=td "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-5
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 --label HAHC_MC-floor \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_MC-floor-ordinary \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 \
+    --label HAHC_MC-floor-ordinary \
     --hyperparams critic=mc weighted_critic_targets=False "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other -f $OUT/bitflip16 --label HAHC_B-floor \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
   # HPG+B-floor on bit flipping 16 at the baseline rate search_bitflip16_floor selected, 1e-4 (bit flipping 8's 1e-5,
-  # in the loop above, is its other setting); seeds 0-1 are the search's runs (same run hash)
-  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_BASELINE:-10} -f $OUT/bitflip16 \
+  # in the loop above, is its other setting); seeds 2-11, after the search's 0-1
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_BASELINE:-10} --seed 2 -f $OUT/bitflip16 \
     --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-4
 }
 
@@ -538,24 +561,25 @@ bitflip8_b5000() {
   local budget="--n-batches 5000 --eval-freq 50"
   sweep --algo hpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=1e-3 --label HPG-b5000
   sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --hyperparams learning_rate=5e-4 --label GCPG-b5000
-  sweep --algo hpg --env $env --runs "$runs" -f $f $budget --label HPG+B-b5000 \
+  sweep --algo hpg --env $env --runs "$runs" --seed 3 -f $f $budget --label HPG+B-b5000 \
     --hyperparams baseline=True learning_rate=1e-3 baseline_learning_rate=1e-5
-  sweep --algo gcpg --env $env --runs "$runs" -f $f $budget --label GCPG+B-b5000 \
+  sweep --algo gcpg --env $env --runs "$runs" --seed 3 -f $f $budget --label GCPG+B-b5000 \
     --hyperparams baseline=True learning_rate=5e-4 baseline_learning_rate=1e-4
-  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-b5000 \
+  sweep --algo hac --env $env --runs "$runs" --seed 3 -f $f $budget --label HAC_MC-b5000 \
     --hyperparams critic=mc learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-b5000 \
+  sweep --algo hac --env $env --runs "$runs" --seed 3 -f $f $budget --label HAC_B-b5000 \
     --hyperparams critic=td learning_rate=5e-4 critic_learning_rate=1e-5
-  sweep --algo hahc --env $env --runs "$runs" -f $f $budget --label HAHC_MC-b5000 \
+  sweep --algo hahc --env $env --runs "$runs" --seed 3 -f $f $budget --label HAHC_MC-b5000 \
     --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-7
-  sweep --algo hahc --env $env --runs "$runs" -f $f $budget --label HAHC_B-b5000 \
+  sweep --algo hahc --env $env --runs "$runs" --seed 3 -f $f $budget --label HAHC_B-b5000 \
     --hyperparams critic=expected_sarsa learning_rate=1e-3 critic_learning_rate=1e-6
   # HAC at the critic rate of the -critic1e-6 rows: whether the slower critic stops the decline after the peak
-  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_MC-critic1e-6-b5000 \
+  sweep --algo hac --env $env --runs "$runs" --seed 3 -f $f $budget --label HAC_MC-critic1e-6-b5000 \
     --hyperparams critic=mc learning_rate=1e-3 critic_learning_rate=1e-6
-  sweep --algo hac --env $env --runs "$runs" -f $f $budget --label HAC_B-critic1e-6-b5000 \
+  sweep --algo hac --env $env --runs "$runs" --seed 3 -f $f $budget --label HAC_B-critic1e-6-b5000 \
     --hyperparams critic=td learning_rate=1e-3 critic_learning_rate=1e-6
-  # then (re-trains 50 runs, ~1 min each, into a temporary folder, checking them against the committed ones):
+  # then (re-trains 50 runs, ~1 min each, into a temporary folder, checking them against the committed ones; seeds 0-2
+  # of the cells a search ran are not committed here, so those runs go unchecked):
   #   python benchmarks/greedy_by_distance.py --seeds $(seq 0 9) --compare $f --out $f/greedy_by_distance.md \
   #     --setting "HPG-b5000: hpg learning_rate=1e-3" \
   #     --setting "HAC_MC-frozen-critic-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=0" \
