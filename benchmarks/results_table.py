@@ -106,25 +106,108 @@ DQN_HER_KNOWN = {
 }
 
 
+Cell = tuple[str, str, int]  # (env, label, batch size)
+
+# The one setting a table cell reports where its reports hold two or more definitive settings of it (chosen without
+# looking at the definitive runs), as hyperparameters that only that setting has; load_cells fails on any other cell
+# with more than one, and the table names the others in a footnote. Bit flipping 16's HPG+B-floor: the baseline rate
+# its own search selected (search_bitflip16_floor at policy rate 5e-4: 1e-4, 6.22 ± 0.34 against 4.69 ± 0.02 at 1e-5,
+# 2 seeds); its other setting, bit flipping 8's rates (1e-5), is what bit flipping 16 took before that search.
+DESIGNATED: dict[Cell, dict] = {
+    ("sb3_hindsight/BitFlipping16-v0", "HPG+B-floor", 2): {"baseline_learning_rate": 1e-4},
+}
+# Cells re-tuned after their definitive runs were seen: a first definitive row at other rates fell short, and a
+# search run after it selected the rates the cell reports (old -> new; the commits that made them are in git log).
+RETUNED: dict[Cell, str] = {
+    ("sb3_hindsight/FourRooms-v0", "HPG", 2): "policy rate 1e-3 -> 1e-4",
+    ("sb3_hindsight/EmptyRoom-v0", "GCPG", 2): "policy rate 5e-4 -> 1e-4",
+    ("sb3_hindsight/EmptyRoom-v0", "GCPG+B", 2): "policy / baseline rate 5e-4 / 1e-3 -> 1e-4 / 1e-5",
+    ("sb3_hindsight/FourRooms-v0", "GCPG", 2): "empty room's re-searched policy rate, 5e-4 -> 1e-4",
+    ("sb3_hindsight/FourRooms-v0", "GCPG+B", 2): "empty room's re-searched rates, 5e-4 / 1e-3 -> 1e-4 / 1e-5",
+    ("sb3_hindsight/BitFlipping16-v0", "HAC_MC-floor", 2): "policy rate 5e-4 -> 1e-4",
+    ("sb3_hindsight/BitFlipping16-v0", "HAC_B-floor", 2): "critic rate 1e-5 -> 1e-4",
+    ("sb3_hindsight/BitFlipping16-v0", "HAHC_MC-floor", 2): "policy / critic rate 5e-4 / 1e-7 -> 1e-4 / 1e-7",
+    ("sb3_hindsight/BitFlipping16-v0", "HAHC_B-floor", 2): "policy / critic rate 1e-3 / 1e-6 -> 1e-4 / 1e-7",
+    ("sb3_hindsight/BitFlipping16-v0", "HPG+B-floor", 2): "baseline rate 1e-5 -> 1e-4",
+    ("sb3_hindsight/FourRooms-v0", "GCPG", 16): "policy rate 1e-3 -> 5e-4",
+    ("sb3_hindsight/FourRooms-v0", "GCPG+B", 16): "policy / baseline rate 1e-3 / 1e-5 -> 5e-4 / 1e-4",
+    ("sb3_hindsight/FourRooms-v0", "HPG+B-floor", 16): "policy rate 1e-3 -> 1e-4",
+}
+RETUNED_MARK, OTHERS_MARK = "‡", "§"
+
+
 def load_entries() -> list[dict]:
-    """The best setting of each (env, label, batch size) of every report under benchmarks/results/ (searches left out)."""
+    """Every setting of every report under benchmarks/results/ (searches left out), with its report's folder."""
     entries = []
     for path in sorted(RESULTS.glob("*/*/report/results.json")) + sorted(RESULTS.glob("*/report/results.json")):
         if "search" in path.parts:
             continue
         report = str(path.parent.relative_to(RESULTS))
-        entries += [{**entry, "report": report} for entry in json.loads(path.read_text()) if entry.get("best")]
+        entries += [{**entry, "report": report} for entry in json.loads(path.read_text())]
     return entries
 
 
-def load_cells(entries: list[dict]) -> dict[tuple[str, str, int], dict]:
-    """Per (env, label, batch size), the entry with the highest mean across reports."""
-    cells: dict[tuple[str, str, int], dict] = {}
+def cell_of(entry: dict) -> Cell:
+    return entry["env_id"], entry["label"], int(entry["batch_size"])
+
+
+def load_cells(entries: list[dict], designated: dict[Cell, dict] | None = None) -> dict[Cell, dict]:
+    """
+    Per (env, label, batch size) of the thesis tables' environments, the one setting its table cell reports.
+
+    A cell with one setting across the reports reports it. A cell with more reports the one its ``designated``
+    hyperparameters match (default: DESIGNATED) and lists the others under ``"others"``; without a designation, or
+    where the designation does not match exactly one of them, it is an error: no cell is picked by its results.
+    """
+    designated = DESIGNATED if designated is None else designated
+    candidates: dict[Cell, list[dict]] = {}
     for entry in entries:
-        key = (entry["env_id"], entry["label"], int(entry["batch_size"]))
-        if key not in cells or entry["mean"] > cells[key]["mean"]:
-            cells[key] = entry
+        if entry["env_id"] in THESIS:
+            candidates.setdefault(cell_of(entry), []).append(entry)
+    cells = {}
+    for key, found in candidates.items():
+        if len(found) > 1 or key in designated:
+            want = designated.get(key)
+            if want is None:
+                raise ValueError(f"{key}: {len(found)} definitive settings ({_settings(found)}) and none designated")
+            chosen = [e for e in found if all(e["config"]["hyperparams"].get(k) == v for k, v in want.items())]
+            if len(chosen) != 1:
+                raise ValueError(f"{key}: {want} matches {len(chosen)} of its settings ({_settings(found)})")
+            found = chosen + [e for e in found if e is not chosen[0]]
+        cells[key] = {**found[0], "others": found[1:]}
     return cells
+
+
+def _settings(entries: list[dict]) -> str:
+    return ", ".join(f"{e['setting']} in {e['report']}" for e in entries)
+
+
+def footnotes(cells: dict[Cell, dict], batch_size: int, keys: list[Cell] | None = None) -> list[str]:
+    """:return: the footnotes of the marks that ``keys`` (default: every cell at ``batch_size``) carry"""
+    keys = [key for key in (cells if keys is None else keys) if key in cells and key[2] == batch_size]
+    retuned = [f"{ENV_NAMES[key[0]]} {key[1]} ({RETUNED[key]})" for key in keys if key in RETUNED]
+    lines = []
+    if retuned:
+        lines.append(
+            f"{RETUNED_MARK} re-tuned after its definitive runs were seen: a first definitive row at other rates fell short,"
+            f" and a search run after it selected the rates shown: {'; '.join(retuned)}."
+        )
+    for key in keys:
+        if cells[key]["others"]:
+            others = "; ".join(
+                f"{_hyper(e)}: {e['mean']:.2f} ± {e['std']:.2f} ({len(e['runs'])} runs)" for e in cells[key]["others"]
+            )
+            lines.append(
+                f"{OTHERS_MARK} {ENV_NAMES[key[0]]} {key[1]} (batch size {key[2]}) reports its designated setting (see"
+                f" DESIGNATED in benchmarks/results_table.py); its other definitive setting: {others}."
+            )
+    return lines
+
+
+def marks(cells: dict[Cell, dict], key: Cell) -> str:
+    """:return: the cell's footnote marks: re-tuned, other definitive settings"""
+    others = key in cells and cells[key]["others"]
+    return (RETUNED_MARK if key in RETUNED else "") + (OTHERS_MARK if others else "")
 
 
 # Our variants of a thesis cell, compared with that cell (suffixes removed in this order): ordinary importance
@@ -159,18 +242,22 @@ def _row(
     )
 
 
-def table(cells: dict[tuple[str, str, int], dict], batch_size: int = 2) -> str:
-    """Tables 4.1's environments at one batch size: every thesis cell, then our extra rows (ablations, DQN + HER)."""
+def table(cells: dict[Cell, dict], batch_size: int = 2) -> str:
+    """
+    Tables 4.1's environments at one batch size: every thesis cell, then our extra rows (ablations, DQN + HER), with
+    the marks of ``footnotes``.
+    """
     thesis_table = THESIS if batch_size == 2 else THESIS_BS16
     lines = list(HEADER)
     for env_id, thesis_cells in thesis_table.items():
         labels = [label for label in LABELS if label in thesis_cells]
         extra = sorted(label for (env, label, bs) in cells if env == env_id and bs == batch_size and label not in labels)
         for label in labels + extra:
-            ours = cells.get((env_id, label, batch_size))
+            key = (env_id, label, batch_size)
+            ours = cells.get(key)
             if ours is None and label not in thesis_cells:
                 continue
-            lines.append(_row(env_id, label, ours, thesis_cells.get(base_label(label)), THESIS_SEEDS))
+            lines.append(_row(env_id, label, ours, thesis_cells.get(base_label(label)), THESIS_SEEDS, marks(cells, key)))
         lines.append(f"| {env_id} | optimum | {OPTIMUM[env_id]:.2f} | | | | | |")
         if batch_size == 2:
             lines.append(f"| {env_id} | DQN+HER (issue 7's figure) | {DQN_HER_KNOWN[env_id]:.2f} | 2-3 | | | | |")
@@ -240,15 +327,15 @@ def _hyper(entry: dict) -> str:
     return ", ".join(parts)
 
 
-def rst_table(cells: dict[tuple[str, str, int], dict], entries: list[dict]) -> str:
+def rst_table(cells: dict[Cell, dict], entries: list[dict]) -> str:
     """The same cells as Sphinx list-tables, with the learning curves of every report, for docs/guide/results.rst."""
     out: list[str] = []
-    sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2))]
-    sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16)))
+    sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2), footnotes(cells, 2))]
+    sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16), footnotes(cells, 16)))
     large_title = "FetchPush and Ms. Pac-man on CPU (reduced budgets, or fewer runs) beside the thesis's"
-    sections.append((large_title, large_table(entries)))
+    sections.append((large_title, large_table(entries), []))
     columns = ["environment", "algorithm", "ours (mean ± std)", "runs", "thesis (mean ± std)", "difference", "settings"]
-    for title, markdown in sections:
+    for title, markdown, notes in sections:
         out += [f".. list-table:: {title}", "   :header-rows: 1", ""]
         out += [("   * - " if i == 0 else "     - ") + column for i, column in enumerate(columns)]
         for line in markdown.splitlines()[2:]:
@@ -256,6 +343,7 @@ def rst_table(cells: dict[tuple[str, str, int], dict], entries: list[dict]) -> s
             for i, cell in enumerate(row[: len(columns)]):
                 out.append(f"   {'* -' if i == 0 else '  -'} {cell.strip()}".rstrip())
         out.append("")
+        out += [line for note in notes for line in (note, "")]
     for png in sorted(RESULTS.glob("**/report/learning_curves_*.png")):
         if "search" in png.parts:
             continue
@@ -274,15 +362,18 @@ ENV_NAMES = {
 }
 
 
-def readme_table(cells: dict[tuple[str, str, int], dict]) -> str:
+def readme_table(cells: dict[Cell, dict]) -> str:
     """Compact batch-size-2 table for README.md: ours (runs) over the thesis's number, per cell."""
     lines = ["| env | " + " | ".join(LABELS) + " | DQN+HER (SB3) | optimum |", "|---" * (len(LABELS) + 3) + "|"]
+    shown = []
     for env_id, name in ENV_NAMES.items():
         row = [name]
         for label in LABELS:
             # the -floor row where there is one: the original code's probability floor (see the footnote)
-            floored = cells.get((env_id, f"{label}-floor", 2))
-            ours, thesis, mark = floored or cells.get((env_id, label, 2)), THESIS[env_id][label][0], "†" if floored else ""
+            floored = (env_id, f"{label}-floor", 2) in cells
+            key = (env_id, f"{label}-floor" if floored else label, 2)
+            ours, thesis, mark = cells.get(key), THESIS[env_id][label][0], ("†" if floored else "") + marks(cells, key)
+            shown.append(key)
             row.append(f"{ours['mean']:.2f}{mark} ({len(ours['runs'])}) / {thesis:.2f}" if ours else f"— / {thesis:.2f}")
         dqn = cells.get((env_id, "DQN+HER", 2))
         row.append(f"{dqn['mean']:.2f} ({len(dqn['runs'])})" if dqn else f"{DQN_HER_KNOWN[env_id]:.2f} (issue 7)")
@@ -293,10 +384,11 @@ def readme_table(cells: dict[tuple[str, str, int], dict]) -> str:
         "† with the original HPG code's probability floor, `policy_kwargs=dict(probability_floor=1e-12)` (rows `*-floor` in"
         " RESULTS.md, beside the rows without it)."
     )
+    lines += [line for note in footnotes(cells, 2, shown) for line in ("", note)]
     return "\n".join(lines)
 
 
-def update_readme(cells: dict[tuple[str, str, int], dict], readme: Path) -> None:
+def update_readme(cells: dict[Cell, dict], readme: Path) -> None:
     text = readme.read_text()
     if README_START not in text or README_END not in text:
         return
@@ -310,9 +402,10 @@ def main() -> None:
     cells = load_cells(entries)
     text = (RESULTS / "RESULTS.header.md").read_text() if (RESULTS / "RESULTS.header.md").exists() else ""
     out = RESULTS / "RESULTS.md"
+    notes = {batch_size: "".join(f"\n{note}\n" for note in footnotes(cells, batch_size)) for batch_size in (2, 16)}
     out.write_text(
-        f"{text}\n## Average performance, batch size 2\n\n{table(cells, 2)}\n"
-        f"\n## Average performance, batch size 16 (HPG/GCPG family)\n\n{table(cells, 16)}\n"
+        f"{text}\n## Average performance, batch size 2\n\n{table(cells, 2)}\n{notes[2]}"
+        f"\n## Average performance, batch size 16 (HPG/GCPG family)\n\n{table(cells, 16)}\n{notes[16]}"
         f"\n## FetchPush and Ms. Pac-man (CPU: reduced budgets, or the full budget with fewer runs; the thesis's are full)\n\n"
         f"{large_table(entries)}\n"
     )

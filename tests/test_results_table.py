@@ -1,0 +1,108 @@
+"""benchmarks/results_table.py: each table cell reports one named setting, never the best of several; marks."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BF16, FOUR, EMPTY = "sb3_hindsight/BitFlipping16-v0", "sb3_hindsight/FourRooms-v0", "sb3_hindsight/EmptyRoom-v0"
+
+
+@pytest.fixture(scope="module")
+def rt():
+    spec = importlib.util.spec_from_file_location("results_table", ROOT / "benchmarks" / "results_table.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def entry(env_id: str, label: str, mean: float, batch_size: int = 2, setting: str = "s0", **hyperparams) -> dict:
+    return {
+        "env_id": env_id,
+        "label": label,
+        "batch_size": batch_size,
+        "setting": setting,
+        "mean": mean,
+        "std": 0.1,
+        "runs": [{"seed": seed} for seed in range(10)],
+        "config": {"hyperparams": {"batch_size": batch_size, "learning_rate": 1e-3, **hyperparams}},
+        "report": "definitive/x",
+    }
+
+
+def every_readme_cell(rt) -> list[dict]:
+    return [entry(env_id, label, 1.0) for env_id in rt.ENV_NAMES for label in rt.LABELS]
+
+
+def readme_cell(table: str, env_name: str, label: str, labels: list[str]) -> str:
+    row = next(line for line in table.splitlines() if line.startswith(f"| {env_name} |"))
+    return row.strip("|").split("|")[1 + labels.index(label)].strip()
+
+
+def test_two_settings_of_a_cell_without_a_designation_are_an_error(rt):
+    entries = [entry(FOUR, "HPG", 7.6, setting="a"), entry(FOUR, "HPG", 6.4, setting="b", learning_rate=1e-4)]
+    with pytest.raises(ValueError, match="2 definitive settings"):
+        rt.load_cells(entries, designated={})
+
+
+def test_the_designated_setting_is_reported_even_where_the_other_scores_higher(rt):
+    key = (BF16, "HPG+B-floor", 2)
+    designated = entry(*key[:2], 4.55, setting="low", baseline=True, baseline_learning_rate=1e-5)
+    other = entry(*key[:2], 6.56, setting="high", baseline=True, baseline_learning_rate=1e-4)
+    cells = rt.load_cells([other, designated], designated={key: {"baseline_learning_rate": 1e-5}})
+    assert cells[key]["setting"] == "low"
+    assert [e["setting"] for e in cells[key]["others"]] == ["high"]
+    assert rt.OTHERS_MARK in rt.marks(cells, key)
+    notes = "\n".join(rt.footnotes(cells, 2))
+    assert "6.56 ± 0.10 (10 runs)" in notes and "baseline_learning_rate=0.0001" in notes
+    assert f"| 4.55 ± 0.10{rt.RETUNED_MARK}{rt.OTHERS_MARK} |" in rt.table(cells, 2)
+
+
+def test_a_designation_must_match_exactly_one_setting(rt):
+    key = (BF16, "HPG+B-floor", 2)
+    entries = [entry(*key[:2], 4.55, baseline_learning_rate=1e-5), entry(*key[:2], 6.56, baseline_learning_rate=1e-4)]
+    with pytest.raises(ValueError, match="matches 0"):
+        rt.load_cells(entries, designated={key: {"baseline_learning_rate": 1e-3}})
+    with pytest.raises(ValueError, match="matches 2"):
+        rt.load_cells(entries, designated={key: {"learning_rate": 1e-3}})
+
+
+def test_retuned_cells_are_marked_and_explained(rt):
+    cells = rt.load_cells(every_readme_cell(rt), designated={})
+    table = rt.readme_table(cells)
+    assert rt.RETUNED_MARK in readme_cell(table, "four rooms", "HPG", rt.LABELS)
+    assert rt.RETUNED_MARK in readme_cell(table, "empty room", "GCPG+B", rt.LABELS)
+    assert rt.RETUNED_MARK not in readme_cell(table, "four rooms", "HAHC_MC", rt.LABELS)
+    assert rt.RETUNED_MARK not in readme_cell(table, "bit flipping 8", "HPG", rt.LABELS)
+    assert "four rooms HPG (policy rate 1e-3 -> 1e-4)" in table
+    # the marks of a -floor cell are that row's: shown where the README takes the -floor row
+    cells = rt.load_cells(every_readme_cell(rt) + [entry(BF16, "HAC_MC-floor", 4.34)], designated={})
+    assert readme_cell(rt.readme_table(cells), "bit flipping 16", "HAC_MC", rt.LABELS).startswith(f"4.34†{rt.RETUNED_MARK}")
+    assert rt.RETUNED_MARK not in readme_cell(rt.readme_table(cells), "bit flipping 16", "HAC_B", rt.LABELS)
+    assert f"{rt.RETUNED_MARK} re-tuned" in "\n".join(rt.footnotes(cells, 2))
+
+
+def test_every_retuned_or_designated_cell_is_a_table_cell(rt):
+    for env_id, label, batch_size in [*rt.RETUNED, *rt.DESIGNATED]:
+        assert env_id in rt.ENV_NAMES and batch_size in (2, 16)
+        assert rt.base_label(label) in rt.LABELS
+
+
+def test_the_committed_reports_give_each_cell_one_setting(rt):
+    cells = rt.load_cells(rt.load_entries())
+    bf16_floor = cells[(BF16, "HPG+B-floor", 2)]
+    assert bf16_floor["config"]["hyperparams"]["baseline_learning_rate"] == 1e-4
+    assert [e["config"]["hyperparams"]["baseline_learning_rate"] for e in bf16_floor["others"]] == [1e-5]
+    assert all(not cell["others"] for key, cell in cells.items() if key not in rt.DESIGNATED)
+    assert (EMPTY, "GCPG", 2) in cells
+
+
+def test_readme_table_is_the_generated_one(rt):
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(re.escape(rt.README_START) + r"\n(.*)\n" + re.escape(rt.README_END), readme, re.DOTALL)
+    assert block, "README.md has no results-table block"
+    assert block.group(1) == rt.readme_table(rt.load_cells(rt.load_entries())), "run python benchmarks/results_table.py"
