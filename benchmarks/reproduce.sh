@@ -78,20 +78,20 @@ bitflip16() {
 # setting this env's search ran (3 seeds), which start at seed 3.
 grid_world() {
   local env=$1 f=$2 runs=$3 hpg_rate=${4:-1e-3} searched=" ${5:-} "
-  seed() { case "$searched" in *" $1 "*) echo 3 ;; *) echo 0 ;; esac; }
-  sweep --algo hpg --env $env --runs "$runs" -f $f --seed "$(seed HPG)" --hyperparams learning_rate=$hpg_rate
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed "$(seed GCPG)" --hyperparams learning_rate=1e-4
-  sweep --algo hahc --env $env --runs "$runs" -f $f --seed "$(seed HAHC_MC)" --hyperparams critic=mc learning_rate=5e-4 \
+  first_seed() { case "$searched" in *" $1 "*) echo 3 ;; *) echo 0 ;; esac; }
+  sweep --algo hpg --env $env --runs "$runs" -f $f --seed "$(first_seed HPG)" --hyperparams learning_rate=$hpg_rate
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed "$(first_seed GCPG)" --hyperparams learning_rate=1e-4
+  sweep --algo hahc --env $env --runs "$runs" -f $f --seed "$(first_seed HAHC_MC)" --hyperparams critic=mc learning_rate=5e-4 \
     critic_learning_rate=1e-7
-  sweep --algo hahc --env $env --runs "$runs" -f $f --seed "$(seed HAHC_B)" --hyperparams critic=expected_sarsa \
+  sweep --algo hahc --env $env --runs "$runs" -f $f --seed "$(first_seed HAHC_B)" --hyperparams critic=expected_sarsa \
     learning_rate=5e-4 critic_learning_rate=1e-7
-  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed "$(seed GCPG+B)" --hyperparams baseline=True learning_rate=1e-4 \
-    baseline_learning_rate=1e-5
-  sweep --algo hpg --env $env --runs "$runs" -f $f --seed "$(seed HPG+B)" --hyperparams baseline=True learning_rate=1e-3 \
-    baseline_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --seed "$(seed HAC_MC)" --hyperparams critic=mc learning_rate=5e-4 \
+  sweep --algo gcpg --env $env --runs "$runs" -f $f --seed "$(first_seed GCPG+B)" --hyperparams baseline=True \
+    learning_rate=1e-4 baseline_learning_rate=1e-5
+  sweep --algo hpg --env $env --runs "$runs" -f $f --seed "$(first_seed HPG+B)" --hyperparams baseline=True \
+    learning_rate=1e-3 baseline_learning_rate=1e-5
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed "$(first_seed HAC_MC)" --hyperparams critic=mc learning_rate=5e-4 \
     critic_learning_rate=1e-5
-  sweep --algo hac --env $env --runs "$runs" -f $f --seed "$(seed HAC_B)" --hyperparams critic=td learning_rate=5e-4 \
+  sweep --algo hac --env $env --runs "$runs" -f $f --seed "$(first_seed HAC_B)" --hyperparams critic=td learning_rate=5e-4 \
     critic_learning_rate=1e-5
 }
 
