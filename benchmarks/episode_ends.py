@@ -75,7 +75,9 @@ def paired_rows(ends: list[Run], rules: list[Run]) -> list[dict[str, Any]]:
 
 
 def _seed_list(seeds: list[int]) -> str:
-    return f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else ", ".join(map(str, seeds))
+    if len(seeds) > 1 and seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
 
 
 def main() -> None:

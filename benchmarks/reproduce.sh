@@ -18,6 +18,8 @@
 # tables; the thesis used 20 definitive runs per cell. A definitive cell whose setting a search ran starts after the
 # search's seeds (--seed 3 after a 3-seed search, --seed 2 after a 2-seed one; at any budget, since a longer run of a
 # seed trains on the shorter run's batches first), so no definitive run repeats a search run (tests/test_seeds.py).
+# Bit flipping 16's eight cells after a 2-seed search run seeds 2-9 (8 runs) until their seeds 10-11 are trained:
+# RUNS_FLOOR_16=10 RUNS_FLOOR_16_BASELINE=10 RUNS_BS16_FLOOR_16=10 bash benchmarks/reproduce.sh definitive_floor bs16
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-benchmarks/results/definitive}
@@ -120,7 +122,7 @@ four_rooms() {
 # probability floor (label HPG+B-floor; see definitive_floor).
 bs16() {
   local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
-  local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-10} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
+  local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-8} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
   # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
   # of GCPG+B:of HPG+B-floor:HPG+B-floor policy rate:first seeds of HPG,GCPG,GCPG+B,HPG+B,HPG+B-floor (after the seeds
   # of a search of that setting; HPG's and HPG+B's policy rate is 1e-3 everywhere)
@@ -449,7 +451,7 @@ search_bitflip16_floor() {
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor and HAC-floor rows at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-10} target env folder lr mc_lr n mc_rate td_rate seeds
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-8} target env folder lr mc_lr n mc_rate td_rate seeds
   local s_hpg_b s_mc s_td
   # env:results folder:policy rate:HAC_MC's policy rate:runs:HAC_MC critic rate:HAC_B critic rate:first seeds of
   # HPG+B-floor,HAC_MC-floor,HAC_B-floor (after the seeds of a search of that setting)
@@ -482,8 +484,8 @@ definitive_floor() {
   sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
   # HPG+B-floor on bit flipping 16 at the baseline rate search_bitflip16_floor selected, 1e-4 (bit flipping 8's 1e-5,
-  # in the loop above, is its other setting); seeds 2-11, after the search's 0-1
-  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_BASELINE:-10} --seed 2 -f $OUT/bitflip16 \
+  # in the loop above, is its other setting); seeds from 2, after the search's 0-1
+  sweep --algo hpg --env sb3_hindsight/BitFlipping16-v0 --runs ${RUNS_FLOOR_16_BASELINE:-8} --seed 2 -f $OUT/bitflip16 \
     --label HPG+B-floor --hyperparams baseline=True "$FLOOR_POLICY" learning_rate=5e-4 baseline_learning_rate=1e-4
 }
 
@@ -616,7 +618,7 @@ episode_ends() {
       [ "$env" = BitFlipping8-v0 ] || [ "$algo" = hac ] || lr=5e-4 critic_lr=1e-7  # four rooms' HAHC rates
       for variant in bootstrap:True:False pursued:False:True bootstrap-pursued:True:True; do
         IFS=: read -r name bootstrap pursued <<< "$variant"
-        # four rooms (about 30 min a run): both changes together, Monte-Carlo critics only
+        # four rooms (10-20 min a run on a loaded 2-core machine): both changes together, Monte-Carlo critics only
         [ "$env" = BitFlipping8-v0 ] || { [ "$name" = bootstrap-pursued ] && [ "$critic" = mc ]; } || continue
         # HAC_MC's single changes at 10 seeds: bootstrap's gain over the thesis rule is the largest
         case $env:$label-$name in BitFlipping8-v0:HAC_MC-bootstrap | BitFlipping8-v0:HAC_MC-pursued) n=10 ;; *) n=$runs ;; esac
