@@ -19,7 +19,8 @@
 # search's seeds (--seed 3 after a 3-seed search, --seed 2 after a 2-seed one; at any budget, since a longer run of a
 # seed trains on the shorter run's batches first), so no definitive run repeats a search run (tests/test_seeds.py).
 # Bit flipping 16's eight cells after a 2-seed search run seeds 2-9 (8 runs) until their seeds 10-11 are trained:
-# RUNS_FLOOR_16=10 RUNS_FLOOR_16_BASELINE=10 RUNS_BS16_FLOOR_16=10 bash benchmarks/reproduce.sh definitive_floor bs16
+# RUNS_FLOOR_16=10 RUNS_HAHC_FLOOR_16=10 RUNS_FLOOR_16_BASELINE=10 RUNS_BS16_FLOOR_16=10 bash benchmarks/reproduce.sh \
+#   definitive_floor bs16
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-benchmarks/results/definitive}
@@ -451,7 +452,8 @@ search_bitflip16_floor() {
 # Definitive -floor rows at search_floor's selections (bit flipping 8's reused for 16 bits, empty room's for four
 # rooms), and bit flipping 8's HPG+B-floor and HAC-floor rows at the original code's 5000-batch budget too.
 definitive_floor() {
-  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-8} target env folder lr mc_lr n mc_rate td_rate seeds
+  local runs=${RUNS_FLOOR:-10} other=${RUNS_FLOOR_16:-8} hahc_16=${RUNS_HAHC_FLOOR_16:-8} target env folder lr mc_lr n mc_rate
+  local td_rate seeds
   local s_hpg_b s_mc s_td
   # env:results folder:policy rate:HAC_MC's policy rate:runs:HAC_MC critic rate:HAC_B critic rate:first seeds of
   # HPG+B-floor,HAC_MC-floor,HAC_B-floor (after the seeds of a search of that setting)
@@ -476,12 +478,12 @@ definitive_floor() {
   sweep --algo hac --env sb3_hindsight/BitFlipping8-v0 $b5000 --label HAC_B-floor-b5000 \
     --hyperparams critic=td "$FLOOR_POLICY" learning_rate=5e-4 critic_learning_rate=1e-5
   # HAHC on bit flipping 16 with the floor, at search_bitflip16_floor's rates
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 --label HAHC_MC-floor \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $hahc_16 --seed 2 -f $OUT/bitflip16 --label HAHC_MC-floor \
     --hyperparams critic=mc "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $hahc_16 --seed 2 -f $OUT/bitflip16 \
     --label HAHC_MC-floor-ordinary \
     --hyperparams critic=mc weighted_critic_targets=False "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-6
-  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $other --seed 2 -f $OUT/bitflip16 --label HAHC_B-floor \
+  sweep --algo hahc --env sb3_hindsight/BitFlipping16-v0 --runs $hahc_16 --seed 2 -f $OUT/bitflip16 --label HAHC_B-floor \
     --hyperparams critic=expected_sarsa "$FLOOR_POLICY" learning_rate=1e-4 critic_learning_rate=1e-7
   # HPG+B-floor on bit flipping 16 at the baseline rate search_bitflip16_floor selected, 1e-4 (bit flipping 8's 1e-5,
   # in the loop above, is its other setting); seeds from 2, after the search's 0-1
