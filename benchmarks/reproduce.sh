@@ -18,9 +18,10 @@
 # tables; the thesis used 20 definitive runs per cell. A definitive cell whose setting a search ran starts after the
 # search's seeds (--seed 3 after a 3-seed search, --seed 2 after a 2-seed one; at any budget, since a longer run of a
 # seed trains on the shorter run's batches first), so no definitive run repeats a search run (tests/test_seeds.py).
-# Bit flipping 16's eight cells after a 2-seed search run seeds 2-9 (8 runs) until their seeds 10-11 are trained:
-# RUNS_FLOOR_16=10 RUNS_HAHC_FLOOR_16=10 RUNS_FLOOR_16_BASELINE=10 RUNS_BS16_FLOOR_16=10 bash benchmarks/reproduce.sh \
-#   definitive_floor bs16
+# Cells still short of their seeds (CPU time): bit flipping 16's eight cells after a 2-seed search have seeds 2-9
+# (8 runs; RUNS_FLOOR_16=10 RUNS_HAHC_FLOOR_16=10 RUNS_FLOOR_16_BASELINE=10 RUNS_BS16_FLOOR_16=10 adds seeds 10-11),
+# four rooms' HPG+B-floor at batch size 16 seeds 2-10 (9 runs; RUNS_BS16_FLOOR_FOUR=10 adds seed 11), each with
+# `bash benchmarks/reproduce.sh definitive_floor bs16`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-benchmarks/results/definitive}
@@ -123,7 +124,7 @@ four_rooms() {
 # probability floor (label HPG+B-floor; see definitive_floor).
 bs16() {
   local runs=${RUNS_BS16:-10} runs_b=${RUNS_BS16_B:-10}
-  local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-8} floor_four=${RUNS_BS16_FLOOR_FOUR:-10}
+  local floor_8=${RUNS_BS16_FLOOR_8:-10} floor_16=${RUNS_BS16_FLOOR_16:-8} floor_four=${RUNS_BS16_FLOOR_FOUR:-9}
   # env:results folder:GCPG(+B) policy rate:HPG+B baseline rate:GCPG+B baseline rate:runs of HPG and GCPG:of HPG+B:
   # of GCPG+B:of HPG+B-floor:HPG+B-floor policy rate:first seeds of HPG,GCPG,GCPG+B,HPG+B,HPG+B-floor (after the seeds
   # of a search of that setting; HPG's and HPG+B's policy rate is 1e-3 everywhere)

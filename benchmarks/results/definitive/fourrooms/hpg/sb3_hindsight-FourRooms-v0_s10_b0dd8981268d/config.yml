@@ -1,0 +1,38 @@
+config:
+  algo: hpg
+  env_id: sb3_hindsight/FourRooms-v0
+  seed: 10
+  n_batches: 1700
+  eval_freq: 17
+  n_eval_episodes: 256
+  policy: MultiInputPolicy
+  hyperparams:
+    policy_kwargs: dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
+      probability_floor=1e-12)
+    learning_rate: 0.0001
+    baseline: true
+    baseline_learning_rate: 1.0e-05
+    max_active_goals: 8
+    batch_size: 16
+  env_kwargs: {}
+  n_envs: 1
+  device: cpu
+  label: HPG+B-floor
+  config_key: sb3_hindsight/FourRooms-v0-bs16
+seed: 10
+versions:
+  sb3_hindsight: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+git:
+  revision: c36654bc0dffc97c137f7f9b88d5c094a6451058
+  dirty: false
+machine:
+  cpu: AMD EPYC
+  torch_cpu_capability: AVX2
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
+label: HPG+B-floor
+setting_hash: fdd8b0904a1f
+run_hash: b0dd8981268d
