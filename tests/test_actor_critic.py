@@ -1,7 +1,6 @@
 """HAC and HAHC: the batched actor terms and critic targets against loops, exact values on tiny MDPs, the SB3 surface."""
 
 import copy
-import importlib.util
 import itertools
 import math
 from pathlib import Path
@@ -14,6 +13,7 @@ from sb3_hindsight import ALGOS, HAC, HAHC
 from sb3_hindsight.common import hindsight
 from sb3_hindsight.envs import make_goal_vec_env
 from tests import reference
+from tests.scripts import load_benchmark_script
 
 th.set_num_threads(1)
 BITS = "sb3_hindsight/BitFlipping-v0"
@@ -577,9 +577,7 @@ def _printed_eq310_reference(log_probs, original, lengths, rewards, alive):
 def test_printed_eq310_targets_match_reference(seed, monkeypatch):
     benchmarks = Path(__file__).parents[1] / "benchmarks"
     monkeypatch.syspath_prepend(str(benchmarks))  # as when the script runs from there
-    spec = importlib.util.spec_from_file_location("eq310", benchmarks / "eq310_as_printed.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_benchmark_script("eq310_as_printed")
     lengths, mask, log_probs, original, rewards, alive, _, _, _ = random_batch(seed)
     rewards = np.abs(rewards) * alive
     got = module.printed_eq310_targets(t(log_probs), t(original), t(mask), t(rewards), t(alive)).numpy()

@@ -1,21 +1,17 @@
 """benchmarks/episode_ends.py: each variant is paired by seed with the thesis's rule at its own rates only."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from sb3_hindsight.experiments.report import Run
+from tests.scripts import load_benchmark_script
 
 
 @pytest.fixture(scope="module")
 def script():
-    path = Path(__file__).parents[1] / "benchmarks" / "episode_ends.py"
-    spec = importlib.util.spec_from_file_location("episode_ends", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark_script("episode_ends")
 
 
 def _run(label: str, seed: int, score: float, critic_lr: float = 1e-5, **options: bool) -> Run:

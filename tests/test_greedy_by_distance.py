@@ -1,24 +1,18 @@
 """benchmarks/greedy_by_distance.py: the probe's exact greedy returns and right-action shares on hand-made policies."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 import torch as th
 
 import sb3_hindsight  # noqa: F401  (registers the envs)
+from tests.scripts import load_benchmark_script
 
 ENV_ID = "sb3_hindsight/BitFlipping8-v0"
 
 
 @pytest.fixture(scope="module")
 def script():
-    path = Path(__file__).parents[1] / "benchmarks" / "greedy_by_distance.py"
-    spec = importlib.util.spec_from_file_location("greedy_by_distance", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark_script("greedy_by_distance")
 
 
 class FixedPolicy:

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
 import re
 from pathlib import Path
 
 import pytest
+
+from tests.scripts import load_benchmark_script
 
 ROOT = Path(__file__).resolve().parents[1]
 BF16, FOUR, EMPTY = "sb3_hindsight/BitFlipping16-v0", "sb3_hindsight/FourRooms-v0", "sb3_hindsight/EmptyRoom-v0"
@@ -14,10 +15,7 @@ BF16, FOUR, EMPTY = "sb3_hindsight/BitFlipping16-v0", "sb3_hindsight/FourRooms-v
 
 @pytest.fixture(scope="module")
 def rt():
-    spec = importlib.util.spec_from_file_location("results_table", ROOT / "benchmarks" / "results_table.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark_script("results_table")
 
 
 def entry(env_id: str, label: str, mean: float, batch_size: int = 2, setting: str = "s0", **hyperparams) -> dict:
