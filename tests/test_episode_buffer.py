@@ -114,15 +114,18 @@ def test_relabelling_matches_per_step_loop(env_id):
     assert bootstrap.any() and batch.terminated.any()
 
 
-def test_batched_hpg_loss_matches_loop_over_goals_and_steps():
-    """The whole pipeline (buffer -> goals -> relabel -> one batched forward -> loss) against plain loops."""
+@pytest.mark.parametrize("pursued_goal_weight", [0.0, 0.5])
+def test_batched_hpg_loss_matches_loop_over_goals_and_steps(pursued_goal_weight):
+    """The whole pipeline (buffer -> goals -> relabel -> one batched forward -> loss) against plain loops; with a
+    pursued-goal weight, plus that weight times the number of goals times GCPG's loss of the pursued goals."""
     model = HPG(
         "MultiInputPolicy",
-        "sb3_hindsight/BitFlipping-v0",
+        make_goal_vec_env("sb3_hindsight/BitFlipping-v0", seed=6, env_kwargs={"n_bits": 3}),
         batch_size=3,
-        seed=4,
+        seed=6,
         device="cpu",
         policy_kwargs={"net_arch": [16]},
+        pursued_goal_weight=pursued_goal_weight,
     )
     model.learn(1)  # collect one batch and take one step so the policy is not uniform
     captured = {}
@@ -159,6 +162,10 @@ def test_batched_hpg_loss_matches_loop_over_goals_and_steps():
         log_probs, original, lengths, data.goal_rewards.numpy(), data.goal_alive.numpy(), True, True, True
     )
     expected = reference.surrogate_loss(log_probs, terms, data.goal_alive.numpy())
+    assert data.rewards.sum() > 0  # a pursued goal was reached, so its term counts
+    original_terms = reference.gcpg_terms(lengths, data.rewards.numpy())
+    mask = data.action_mask.numpy()
+    expected += pursued_goal_weight * len(goals) * reference.surrogate_loss(original, original_terms, mask)
     assert captured["policy loss"] == pytest.approx(expected, rel=1e-5, abs=1e-7)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import torch as th
@@ -74,6 +75,12 @@ class HPG(_PolicyGradient):
     :param weighted: weighted importance sampling (normalise over episodes); ``False``: ordinary.
     :param per_decision: per-decision ratios (eq. 3.2/3.6); ``False``: whole-trajectory ratios (eq. 3.1).
     :param importance_weights: ``False`` gives the thesis ablation without importance weights.
+    :param pursued_goal_weight: the weight of the goals the episodes pursued, as a share of all hindsight goals
+        together: the loss adds GCPG's on-policy term of each episode's own goal (eq. 2.43, with the baseline if
+        any) times this weight times the number of hindsight goals. Eq. 3.6 weighs every achieved goal alike, as if
+        the goal distribution were uniform over them; where it is not (SB3's ``BitFlippingEnv`` always pursues all
+        ones), the goals that matter get a vanishing share of the gradient. 0 (the default) is eq. 3.6; 1 is the
+        setting :doc:`/guide/struggles` recommends for such envs.
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -89,8 +96,12 @@ class HPG(_PolicyGradient):
         weighted: bool = True,
         per_decision: bool = True,
         importance_weights: bool = True,
+        pursued_goal_weight: float = 0.0,
         **kwargs: Any,
     ) -> None:
+        if not (math.isfinite(pursued_goal_weight) and pursued_goal_weight >= 0):
+            raise ValueError(f"pursued_goal_weight must be a finite number >= 0, got {pursued_goal_weight}.")
+        self.pursued_goal_weight = float(pursued_goal_weight)
         self.weighted = weighted
         self.per_decision = per_decision
         self.importance_weights = importance_weights
@@ -119,13 +130,18 @@ class HPG(_PolicyGradient):
         if not self.weighted:
             self._refuse_overflow(weights, "ordinary importance weights (weighted=False)", "weighted=True")
         stats = {}
-        values = None
+        values = original_values = None
         if self.baseline:
             with th.no_grad():
-                values = self.policy.critic_values(data.states, goals[:, :n_goals])[..., 0]
+                all_values = self.policy.critic_values(data.states, goals)[..., 0]
+            values, original_values = all_values[:, :n_goals], all_values[:, n_goals]
             stats["baseline_loss"] = self._fit_baseline(data)
         returns = hindsight.hpg_return_term(weights, data.goal_rewards, data.goal_alive, values)
         loss = hindsight.policy_gradient_loss(log_probs, returns, data.goal_alive)
+        if self.pursued_goal_weight > 0:
+            original_returns = hindsight.gcpg_return_term(data.rewards, data.action_mask, original_values)
+            original_loss = hindsight.policy_gradient_loss(original_log_probs, original_returns, data.action_mask)
+            loss = loss + self.pursued_goal_weight * max(n_goals, 1) * original_loss
         stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
         stats["effective_sample_size"] = float(hindsight.effective_sample_size(weights, data.action_mask))
         return stats

@@ -1,0 +1,49 @@
+"""Random starts and a fixed goal (SB3's BitFlippingEnv): the settings the docs recommend learn it, and the pursued-goal
+weight that they need is checked on its input."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+import torch as th
+from stable_baselines3.common.envs import BitFlippingEnv
+from stable_baselines3.common.vec_env import DummyVecEnv
+from torch import nn
+
+from sb3_hindsight import HPG
+
+th.set_num_threads(1)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks" / "studies" / "random_starts"))
+from sb3_bit_flipping import greedy_successes  # noqa: E402
+
+#: docs/guide/struggles.rst's settings for envs with random starts or a goal distribution unlike the achieved goals
+RECOMMENDED = {
+    "batch_size": 4,
+    "pursued_goal_weight": 1.0,
+    "policy_kwargs": {"activation_fn": nn.ReLU, "weight_init": "default", "relative_goal": True},
+}
+
+
+def sb3_env(n_envs: int = 1) -> DummyVecEnv:
+    return DummyVecEnv([lambda: BitFlippingEnv(n_bits=8, max_steps=8) for _ in range(n_envs)])
+
+
+def test_the_recommended_hpg_learns_sb3_bit_flipping_in_20k_steps():
+    """HPG with its defaults succeeds 2 or 3 times in 100 here (benchmarks/studies/random_starts/README.md)."""
+    model = HPG("MultiInputPolicy", sb3_env(), seed=0, **RECOMMENDED).learn(20_000)
+    assert greedy_successes(model, BitFlippingEnv(n_bits=8, max_steps=8)) >= 90
+
+
+@pytest.mark.parametrize("weight", [-0.5, float("nan"), float("inf")])
+def test_a_pursued_goal_weight_that_is_not_a_finite_non_negative_number_is_refused(weight):
+    with pytest.raises(ValueError, match="pursued_goal_weight must be a finite number >= 0"):
+        HPG("MultiInputPolicy", sb3_env(), pursued_goal_weight=weight)
+
+
+def test_the_pursued_goal_term_takes_the_baseline_of_the_pursued_goals():
+    model = HPG("MultiInputPolicy", sb3_env(2), batch_size=4, seed=1, baseline=True, pursued_goal_weight=1.0)
+    model.learn(200)
+    assert model._n_updates >= 2
+    assert all(th.isfinite(p).all() for p in model.policy.parameters())
