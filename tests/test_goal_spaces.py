@@ -69,12 +69,12 @@ def test_relabelled_rewards_match_the_env_one_pair_at_a_time(variant):
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-@pytest.mark.parametrize("relative_goal", [False, True])
+@pytest.mark.parametrize("relative_goal, raw_goal", [(False, True), (True, True), (True, False)])
 @pytest.mark.parametrize("policy", ["MultiInputPolicy", "CnnPolicy"])
-def test_batched_log_probs_match_one_state_and_goal_at_a_time(variant, relative_goal, policy):
+def test_batched_log_probs_match_one_state_and_goal_at_a_time(variant, relative_goal, raw_goal, policy):
     if policy == "CnnPolicy" and variant != "image":
         pytest.skip("the CNN needs image observations")
-    policy_kwargs = {**SMALL, "relative_goal": relative_goal}
+    policy_kwargs = {**SMALL, "relative_goal": relative_goal, "raw_goal": raw_goal}
     model = HAC(policy, sb3_env(variant), batch_size=3, seed=2, policy_kwargs=policy_kwargs)
     model.learn(30)
     _, callback = model._setup_learn(10**6, reset_num_timesteps=False)
@@ -105,10 +105,11 @@ def test_the_numpy_actor_serves_only_float_vector_observations(variant):
     assert vector.policy._mirror is not None
 
 
-@pytest.mark.parametrize("relative_goal", [False, True])
-def test_the_numpy_actor_equals_the_torch_actor_on_multibinary_observations(relative_goal):
+@pytest.mark.parametrize("relative_goal, raw_goal", [(False, True), (True, True), (True, False)])
+def test_the_numpy_actor_equals_the_torch_actor_on_multibinary_observations(relative_goal, raw_goal):
     env = sb3_env("vector", n_envs=5)
-    model = HPG("MultiInputPolicy", env, seed=0, policy_kwargs={"net_arch": [32, 32], "relative_goal": relative_goal})
+    policy_kwargs = {"net_arch": [32, 32], "relative_goal": relative_goal, "raw_goal": raw_goal}
+    model = HPG("MultiInputPolicy", env, seed=0, policy_kwargs=policy_kwargs)
     model.learn(64)  # trained weights, not the near-zero initial ones
     obs = env.reset()
     assert obs["observation"].dtype != np.float32
@@ -130,3 +131,25 @@ def test_the_relative_goal_input_is_the_goal_its_difference_from_the_achieved_go
     assert model.policy.critic is None and model.policy.actor.head[0].in_features == 16
     saved = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs={**SMALL, "relative_goal": True})
     assert saved.policy._get_constructor_parameters()["relative_goal"] is True
+
+
+def test_without_the_raw_goal_the_input_is_the_goals_difference_from_the_achieved_goal_and_its_magnitude(tmp_path):
+    policy_kwargs = {**SMALL, "relative_goal": True, "raw_goal": False}
+    model = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs=policy_kwargs)
+    obs = {
+        "observation": th.tensor([[1.0, 0.0, 1.0, 0.0]]),
+        "achieved_goal": th.tensor([[1.0, 0.0, 1.0, 0.0]]),
+        "desired_goal": th.tensor([[1.0, 1.0, 0.0, 0.0]]),
+    }
+    expected = [1, 0, 1, 0] + [0, 1, -1, 0] + [0, 1, 1, 0]
+    assert model.policy.actor.features_extractor(obs).tolist() == [[float(x) for x in expected]]
+    assert model.policy.actor.head[0].in_features == 12
+    model.save(tmp_path / "model")
+    loaded = HPG.load(tmp_path / "model", env=sb3_env("vector"))
+    assert loaded.policy.raw_goal is False and loaded.policy.actor.head[0].in_features == 12
+
+
+@pytest.mark.parametrize("policy", ["MultiInputPolicy", "CnnPolicy"])
+def test_a_network_that_would_not_see_the_goal_is_refused(policy):
+    with pytest.raises(ValueError, match="raw_goal=False needs relative_goal=True"):
+        HPG(policy, sb3_env("image"), policy_kwargs={**SMALL, "raw_goal": False})

@@ -41,20 +41,33 @@ def _join_shapes(state_features: th.Tensor, desired_goal: th.Tensor) -> tuple[in
     return tuple(max(a, b) for a, b in zip(state_batch, goal_batch, strict=True))
 
 
-def goal_inputs(desired_goal: th.Tensor, achieved_goal: th.Tensor | None) -> th.Tensor:
+def goal_inputs(desired_goal: th.Tensor, achieved_goal: th.Tensor | None, raw_goal: bool = True) -> th.Tensor:
     """
     The goal part of a network's input: ``desired_goal`` alone, or with ``achieved_goal`` the concatenation
-    ``[g, g - ag, |g - ag|]`` (broadcasting their leading dimensions).
+    ``[g, g - ag, |g - ag|]`` (broadcasting their leading dimensions), without ``g`` when ``raw_goal`` is false.
 
     :param desired_goal: ``[*batch_g, D]`` flat (preprocessed) goals.
     :param achieved_goal: ``[*batch_a, D]`` flat (preprocessed) achieved goals of the states, or ``None``.
-    :return: ``[*batch_g, D]``, or ``[*broadcast(batch_g, batch_a), 3 D]``.
+    :param raw_goal: keep ``g`` itself beside the relative parts.
+    :return: ``[*batch_g, D]``, or ``[*broadcast(batch_g, batch_a), 3 D]`` (``2 D`` without the raw goal).
     """
     if achieved_goal is None:
         return desired_goal
     desired_goal, achieved_goal = th.broadcast_tensors(desired_goal, achieved_goal.to(desired_goal.dtype))
     difference = desired_goal - achieved_goal
-    return th.cat([desired_goal, difference, difference.abs()], dim=-1)
+    return th.cat([desired_goal, difference, difference.abs()] if raw_goal else [difference, difference.abs()], dim=-1)
+
+
+def goal_input_dim(goal_dim: int, relative_goal: bool, raw_goal: bool = True) -> int:
+    """
+    :param goal_dim: flat size ``D`` of a goal.
+    :param relative_goal: the input holds ``g - ag`` and ``|g - ag|``.
+    :param raw_goal: the input holds ``g``.
+    :return: the size of :func:`goal_inputs`' output.
+    """
+    if not (relative_goal or raw_goal):
+        raise ValueError("raw_goal=False needs relative_goal=True: the networks would not see the goal at all.")
+    return goal_dim * (int(raw_goal) + 2 * int(relative_goal))
 
 
 class GoalMlpExtractor(BaseFeaturesExtractor):
@@ -64,14 +77,15 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
 
     :param observation_space: GoalEnv ``spaces.Dict`` observation space.
     :param relative_goal: add ``g - achieved_goal`` and its magnitude to the input.
+    :param raw_goal: keep the goal itself in the input (``False`` needs ``relative_goal``).
     """
 
-    def __init__(self, observation_space: spaces.Dict, relative_goal: bool = False) -> None:
+    def __init__(self, observation_space: spaces.Dict, relative_goal: bool = False, raw_goal: bool = True) -> None:
         state_dim = _flat_dim(observation_space["observation"])
         goal_dim = _flat_dim(observation_space["desired_goal"])
-        super().__init__(observation_space, features_dim=state_dim + goal_dim * (3 if relative_goal else 1))
+        super().__init__(observation_space, features_dim=state_dim + goal_input_dim(goal_dim, relative_goal, raw_goal))
         self.state_dim, self.goal_dim = state_dim, goal_dim
-        self.relative_goal = relative_goal
+        self.relative_goal, self.raw_goal = relative_goal, raw_goal
         state_space = observation_space["observation"]
         # SB3's preprocessing one-hot encodes discrete observations into one trailing dimension
         one_hot = isinstance(state_space, (spaces.Discrete, spaces.MultiDiscrete))
@@ -92,7 +106,8 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         :param achieved_goal: ``[*batch_s, goal_dim]`` the states' achieved goals (read with ``relative_goal``).
         :return: ``[*broadcast(batch_s, batch_g), features_dim]``.
         """
-        goal = goal_inputs(desired_goal.to(state_features.dtype), achieved_goal if self.relative_goal else None)
+        achieved = achieved_goal if self.relative_goal else None
+        goal = goal_inputs(desired_goal.to(state_features.dtype), achieved, self.raw_goal)
         shape = _join_shapes(state_features, goal)
         return th.cat([state_features.expand(*shape, -1), goal.expand(*shape, -1)], dim=-1)
 
@@ -105,7 +120,7 @@ class GoalMlpExtractor(BaseFeaturesExtractor):
         state = observations["observation"].flatten(1)
         goal = observations["desired_goal"].flatten(1).to(state.dtype)
         if self.relative_goal:
-            goal = goal_inputs(goal, observations["achieved_goal"].flatten(1))
+            goal = goal_inputs(goal, observations["achieved_goal"].flatten(1), self.raw_goal)
         return th.cat([state, goal], dim=1).float()
 
 
@@ -123,9 +138,12 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
     :param features_dim: width of the three dense layers (the extractor's output size).
     :param relative_goal: join :func:`goal_inputs` (the goal, its difference from the achieved goal and that
         difference's magnitude) instead of the goal alone.
+    :param raw_goal: keep the goal itself in the joined input (``False`` needs ``relative_goal``).
     """
 
-    def __init__(self, observation_space: spaces.Dict, features_dim: int = 256, relative_goal: bool = False) -> None:
+    def __init__(
+        self, observation_space: spaces.Dict, features_dim: int = 256, relative_goal: bool = False, raw_goal: bool = True
+    ) -> None:
         super().__init__(observation_space, features_dim)
         image_shape = observation_space["observation"].shape or ()
         if len(image_shape) != 3:
@@ -143,8 +161,8 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
         with th.no_grad():
             self.n_flatten = int(self.cnn(th.zeros(1, *self.image_shape)).shape[1])
         self.goal_dim = _flat_dim(observation_space["desired_goal"])
-        self.relative_goal = relative_goal
-        self.joint = nn.Linear(self.n_flatten + self.goal_dim * (3 if relative_goal else 1), features_dim)
+        self.relative_goal, self.raw_goal = relative_goal, raw_goal
+        self.joint = nn.Linear(self.n_flatten + goal_input_dim(self.goal_dim, relative_goal, raw_goal), features_dim)
         self.dense = nn.Sequential(
             nn.Linear(features_dim, features_dim), nn.Tanh(), nn.Linear(features_dim, features_dim), nn.Tanh()
         )
@@ -178,7 +196,8 @@ class GoalCnnExtractor(BaseFeaturesExtractor):
         """
         weight = self.joint.weight
         state_part = F.linear(state_features, weight[:, : self.n_flatten], self.joint.bias)
-        goal = goal_inputs(desired_goal.to(state_part.dtype), achieved_goal if self.relative_goal else None)
+        achieved = achieved_goal if self.relative_goal else None
+        goal = goal_inputs(desired_goal.to(state_part.dtype), achieved, self.raw_goal)
         goal_part = F.linear(goal, weight[:, self.n_flatten :])
         return self.dense(th.tanh(state_part + goal_part))
 

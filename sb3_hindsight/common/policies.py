@@ -16,7 +16,7 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.common.utils import obs_as_tensor
 from torch import nn
 
-from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
+from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor, goal_input_dim
 
 GOAL_KEY = "desired_goal"
 STATE_KEY = "observation"
@@ -160,10 +160,12 @@ class NumpyMlpActor:
         nn.ReLU: lambda x: np.maximum(x, 0, out=x),
     }
 
-    def __init__(self, layers: list[tuple[str, Any, Any]], n_actions: int, relative_goal: bool = False) -> None:
+    def __init__(
+        self, layers: list[tuple[str, Any, Any]], n_actions: int, relative_goal: bool = False, raw_goal: bool = True
+    ) -> None:
         self.layers = layers
         self.n_actions = n_actions
-        self.relative_goal = relative_goal
+        self.relative_goal, self.raw_goal = relative_goal, raw_goal
 
     @classmethod
     def from_network(cls, network: GoalConditionedNetwork, n_actions: int) -> NumpyMlpActor | None:
@@ -179,14 +181,16 @@ class NumpyMlpActor:
                 layers.append(("activation", cls.ACTIVATIONS[type(layer)], None))
             else:
                 return None
-        return cls(layers, n_actions, network.features_extractor.relative_goal)
+        extractor = network.features_extractor
+        return cls(layers, n_actions, extractor.relative_goal, extractor.raw_goal)
 
     def logits(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         """Action logits of raw numpy observations of a VecEnv, ``[n_envs, n_actions]``."""
         n_rows = len(obs[GOAL_KEY])
-        parts = [obs[STATE_KEY].reshape(n_rows, -1), obs[GOAL_KEY].reshape(n_rows, -1)]
+        goal = obs[GOAL_KEY].reshape(n_rows, -1)
+        parts = [obs[STATE_KEY].reshape(n_rows, -1)] + ([goal] if self.raw_goal else [])
         if self.relative_goal:
-            difference = parts[1].astype(np.float32) - obs[ACHIEVED_KEY].reshape(n_rows, -1)
+            difference = goal.astype(np.float32) - obs[ACHIEVED_KEY].reshape(n_rows, -1)
             parts += [difference, np.abs(difference)]
         x = np.concatenate(parts, axis=1, dtype=np.float32)
         for kind, first, second in self.layers:
@@ -237,6 +241,9 @@ class GoalConditionedPolicy(BasePolicy):
     :param relative_goal: the actor and the critic see, beside the raw state and goal, the goal's elementwise
         difference from the state's achieved goal and that difference's magnitude (for the package's MLP and CNN
         extractors; a GoalEnv's goal and achieved goal share a space, so this holds for any of them).
+    :param raw_goal: keep the raw goal in the networks' input; ``False`` (with ``relative_goal``) drops it, which
+        loses nothing when the achieved goal is a function of the state, and keeps a goal that no achieved goal
+        resembles (SB3's ``BitFlippingEnv`` with 16 bits pursues all ones) from being an input the network never saw.
     :param probability_floor: the updates use ``log(pi(a|s,g) + probability_floor)`` (0: the exact ``log pi``
         of the thesis's equations). The original HPG code adds 1e-12: an action a goal's policy already rules out
         then gets no gradient, where the exact ``log pi`` keeps pushing it down whenever its return term is
@@ -268,16 +275,19 @@ class GoalConditionedPolicy(BasePolicy):
         critic_learning_rate: float = 1e-3,
         time_scale: float = 1.0,
         relative_goal: bool = False,
+        raw_goal: bool = True,
         probability_floor: float = 0.0,
         use_sde: bool = False,
     ) -> None:
         extractor_kwargs = dict(features_extractor_kwargs or {})
-        if relative_goal:
+        if relative_goal or not raw_goal:
             if features_extractor_class not in (GoalMlpExtractor, GoalCnnExtractor):
+                option = "relative_goal" if relative_goal else "raw_goal=False"
                 raise ValueError(
-                    f"relative_goal needs the package's GoalMlpExtractor or GoalCnnExtractor, got {features_extractor_class}."
+                    f"{option} needs the package's GoalMlpExtractor or GoalCnnExtractor, got {features_extractor_class}."
                 )
-            extractor_kwargs["relative_goal"] = True
+            goal_input_dim(1, relative_goal, raw_goal)  # refuses a network that would not see the goal
+            extractor_kwargs.update(relative_goal=relative_goal, raw_goal=raw_goal)
         super().__init__(
             observation_space,
             action_space,
@@ -301,6 +311,7 @@ class GoalConditionedPolicy(BasePolicy):
         self.critic_learning_rate = critic_learning_rate
         self.time_scale = time_scale
         self.relative_goal = relative_goal
+        self.raw_goal = raw_goal
         self.probability_floor = probability_floor
         # preprocess_obs only casts float Boxes to float: skip it for them (it runs once per env step).
         self._float_boxes_only = all(
@@ -351,9 +362,12 @@ class GoalConditionedPolicy(BasePolicy):
             critic_learning_rate=self.critic_learning_rate,
             time_scale=self.time_scale,
             relative_goal=self.relative_goal,
+            raw_goal=self.raw_goal,
             probability_floor=self.probability_floor,
         )
-        data["features_extractor_kwargs"] = {k: v for k, v in self.features_extractor_kwargs.items() if k != "relative_goal"}
+        data["features_extractor_kwargs"] = {
+            k: v for k, v in self.features_extractor_kwargs.items() if k not in ("relative_goal", "raw_goal")
+        }
         return data
 
     def preprocess(self, obs: PyTorchObs) -> dict[str, th.Tensor]:
