@@ -3,9 +3,7 @@ weight that they need is checked on its input."""
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
+import gymnasium as gym
 import pytest
 import torch as th
 from stable_baselines3.common.envs import BitFlippingEnv
@@ -13,16 +11,16 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 from torch import nn
 
 from sb3_hindsight import HPG
+from tests.scripts import load_benchmark_script
 
 th.set_num_threads(1)
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks" / "studies" / "random_starts"))
-from sb3_bit_flipping import greedy_successes  # noqa: E402
+greedy_successes = load_benchmark_script("studies/random_starts/sb3_bit_flipping").greedy_successes
 
 #: docs/guide/struggles.rst's settings for envs with random starts or a goal distribution unlike the achieved goals
 RECOMMENDED = {
     "batch_size": 4,
     "pursued_goal_weight": 1.0,
-    "policy_kwargs": {"activation_fn": nn.ReLU, "weight_init": "default", "relative_goal": True},
+    "policy_kwargs": {"activation_fn": nn.ReLU, "weight_init": "default", "relative_goal": True, "raw_goal": False},
 }
 
 
@@ -31,10 +29,17 @@ def sb3_env(n_envs: int = 1) -> DummyVecEnv:
 
 
 def test_the_recommended_hpg_learns_sb3_bit_flipping_in_20k_steps():
-    """HPG with its defaults succeeds 2 or 3 times in 100 here; seed 8 of the benchmark succeeds 100 times at 5k, 10k
-    and 20k steps (benchmarks/results/random_starts/sb3_8.jsonl), and the others 59-100 at 20k."""
-    model = HPG("MultiInputPolicy", sb3_env(), seed=8, **RECOMMENDED).learn(20_000)
+    """HPG with its defaults succeeds 2 or 3 times in 100 here; seed 5 of the benchmark succeeds 100 times at 5k, 10k
+    and 20k steps (benchmarks/results/random_starts/sb3_8.jsonl), every seed 98-100 at 20k."""
+    model = HPG("MultiInputPolicy", sb3_env(), seed=5, **RECOMMENDED).learn(20_000)
     assert greedy_successes(model, BitFlippingEnv(n_bits=8, max_steps=8)) >= 90
+
+
+def test_the_recommended_hpg_learns_random_start_random_goal_bit_flipping_in_20k_steps():
+    """HPG with its defaults: 0-3 successes; seed 5 of the benchmark: 99, 100, 100 at 5k, 10k, 20k."""
+    make = lambda: gym.make("sb3_hindsight/BitFlipping-v0", n_bits=8, start="uniform")  # noqa: E731
+    model = HPG("MultiInputPolicy", DummyVecEnv([make]), seed=5, **RECOMMENDED).learn(20_000)
+    assert greedy_successes(model, make()) >= 90
 
 
 @pytest.mark.parametrize("weight", [-0.5, float("nan"), float("inf")])

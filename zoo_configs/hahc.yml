@@ -28,7 +28,7 @@ common: &common
   policy: MultiInputPolicy
   policy_kwargs: >-
     dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
     probability_floor=0.0)
   n_eval_episodes: 256
   learning_rate: !!float 5e-4

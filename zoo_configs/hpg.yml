@@ -35,7 +35,7 @@ common: &common
   policy: MultiInputPolicy
   policy_kwargs: >-
     dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
     probability_floor=0.0)
   n_eval_episodes: 256
   learning_rate: !!float 1e-3
@@ -45,6 +45,7 @@ common: &common
   weighted: true
   per_decision: true
   importance_weights: true
+  pursued_goal_weight: 0.0
   reward_offset: auto
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
@@ -115,7 +116,7 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   policy: CnnPolicy
   policy_kwargs: >-
     dict(net_arch=[], weight_init='glorot',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
     probability_floor=0.0)
   batch_size: 2
   n_batches: 40000
@@ -127,6 +128,7 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   weighted: true
   per_decision: true
   importance_weights: true
+  pursued_goal_weight: 0.0
   reward_offset: auto
 
 sb3_hindsight/MsPacmanGoal-v0-bs16:
@@ -140,7 +142,7 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   policy: MultiInputPolicy
   policy_kwargs: >-
     dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot',
-    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False,
+    init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
     probability_floor=0.0)
   batch_size: 2
   n_batches: 40000
@@ -152,6 +154,7 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   weighted: true
   per_decision: true
   importance_weights: true
+  pursued_goal_weight: 0.0
   reward_offset: auto
 
 sb3_hindsight/FetchPushDiscrete-v0-bs16:

@@ -233,6 +233,7 @@ IMPLICIT_HYPERPARAMS: dict[str, Any] = {
     "weighted_critic_targets": True,
     "bootstrap_cut_short": False,
     "include_pursued_goals": False,
+    "pursued_goal_weight": 0.0,
 }
 #: The same for the policy's keyword arguments (``policy_kwargs``).
 IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
@@ -240,6 +241,7 @@ IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
     "critic_init_std": None,
     "time_scale": 1.0,
     "relative_goal": False,
+    "raw_goal": True,
     "probability_floor": 0.0,
 }
 
