@@ -48,7 +48,7 @@ def test_a_pursued_goal_weight_that_is_not_a_finite_non_negative_number_is_refus
         HPG("MultiInputPolicy", sb3_env(), pursued_goal_weight=weight)
 
 
-def test_the_pursued_goal_term_takes_the_baseline_of_the_pursued_goals():
+def test_hpg_with_a_baseline_and_a_pursued_goal_weight_trains():
     model = HPG("MultiInputPolicy", sb3_env(2), batch_size=4, seed=1, baseline=True, pursued_goal_weight=1.0)
     model.learn(200)
     assert model._n_updates >= 2

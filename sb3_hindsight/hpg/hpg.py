@@ -132,9 +132,12 @@ class HPG(_PolicyGradient):
         stats = {}
         values = original_values = None
         if self.baseline:
+            # the pursued goals' values only where their term is added
+            valued_goals = goals if self.pursued_goal_weight > 0 else goals[:, :n_goals]
             with th.no_grad():
-                all_values = self.policy.critic_values(data.states, goals)[..., 0]
-            values, original_values = all_values[:, :n_goals], all_values[:, n_goals]
+                all_values = self.policy.critic_values(data.states, valued_goals)[..., 0]
+            values = all_values[:, :n_goals]
+            original_values = all_values[:, n_goals] if self.pursued_goal_weight > 0 else None
             stats["baseline_loss"] = self._fit_baseline(data)
         returns = hindsight.hpg_return_term(weights, data.goal_rewards, data.goal_alive, values)
         loss = hindsight.policy_gradient_loss(log_probs, returns, data.goal_alive)
