@@ -43,6 +43,8 @@ from sb3_hindsight.experiments.metadata import machine as run_machine
 from sb3_hindsight.experiments.metadata import package_versions
 
 NET = {"net_arch": [256, 256]}
+#: our algorithms' network: the thesis's, whatever a class's defaults (HPG's add the relative goal and ReLU units)
+OUR_NET = {**NET, "activation_fn": th.nn.Tanh, "weight_init": "truncated_normal", "relative_goal": False}
 ENVS = {
     "bit flipping 8": "sb3_hindsight/BitFlipping8-v0",
     "bit flipping 16": "sb3_hindsight/BitFlipping16-v0",
@@ -92,7 +94,7 @@ def seconds_per_batch(
         n_envs=batch_size,  # the same envs as A2C: the episodes of one batch run side by side
         seed=0,
         device="cpu",
-        policy_kwargs=NET,
+        policy_kwargs=OUR_NET,
         max_active_goals=8,
         **kwargs,
     )
@@ -158,7 +160,7 @@ def time_call(fn, repeats: int) -> float:
 def goal_scaling(quick: bool) -> list[dict[str, Any]]:
     """One HPG update on synthetic bit-flipping-8 batches with G hindsight goals, against a plain MLP."""
     env = make_goal_vec_env("sb3_hindsight/BitFlipping8-v0")
-    model = sb3_hindsight.HPG("MultiInputPolicy", env, seed=0, device="cpu", policy_kwargs=NET)
+    model = sb3_hindsight.HPG("MultiInputPolicy", env, seed=0, device="cpu", policy_kwargs=OUR_NET)
     n_bits, horizon, n_actions = 8, 8, 8
     rng = np.random.default_rng(0)
     layers = [2 * n_bits, 256, 256, n_actions]
@@ -214,7 +216,7 @@ def goal_scaling(quick: bool) -> list[dict[str, Any]]:
 
 def evaluation_speed(quick: bool) -> dict[str, Any]:
     env_id, n = "sb3_hindsight/BitFlipping8-v0", 256
-    model = sb3_hindsight.HPG("MultiInputPolicy", env_id, seed=0, device="cpu", policy_kwargs=NET)
+    model = sb3_hindsight.HPG("MultiInputPolicy", env_id, seed=0, device="cpu", policy_kwargs=OUR_NET)
     env = make_goal_vec_env(env_id, n_envs=n, seed=1)
     ours = time_call(lambda: evaluate_greedy(model, env), 5 if quick else 20)
     actor = model.policy.actor

@@ -20,10 +20,20 @@ def ratio(log_probs, original_log_probs, i, g, t_last):
 
 
 def hpg_terms(
-    log_probs, original_log_probs, lengths, rewards, alive, weighted, per_decision, importance_weights, baseline=None
+    log_probs,
+    original_log_probs,
+    lengths,
+    rewards,
+    alive,
+    weighted,
+    per_decision,
+    importance_weights,
+    baseline=None,
+    gamma=1.0,
 ):
     """
-    The factor of grad log pi(a_t|s_t,g) for every (i, g, t) in HPG / HPG+B (eq. 3.1, 3.2, 3.4-3.6).
+    The factor of grad log pi(a_t|s_t,g) for every (i, g, t) in HPG / HPG+B (eq. 3.1, 3.2, 3.4-3.6), the reward
+    r[t'] discounted by gamma^(t' - t).
 
     Weighted per-decision: the weight of r[t'] is rho(i,g,t') / sum_j rho(j,g,t') over the episodes j that
     have an action at t'. Weighted whole-trajectory: rho(i,g,L_i-1) / sum_j rho(j,g,L_j-1).
@@ -53,20 +63,20 @@ def hpg_terms(
                     continue
                 value = 0.0
                 for t2 in range(t, lengths[i]):
-                    value += weight(i, g, t2) * rewards[i][g][t2]
+                    value += gamma ** (t2 - t) * weight(i, g, t2) * rewards[i][g][t2]
                 if baseline is not None:
                     value -= weight(i, g, t) * baseline[i][g][t]
                 terms[i, g, t] = value
     return terms
 
 
-def gcpg_terms(lengths, rewards, baseline=None):
-    """GCPG (eq. 2.43) and GCPG+B (eq. 2.44): return after a_t, minus b(s_t, g_i, t)."""
+def gcpg_terms(lengths, rewards, baseline=None, gamma=1.0):
+    """GCPG (eq. 2.43) and GCPG+B (eq. 2.44): return after a_t (discounted by gamma), minus b(s_t, g_i, t)."""
     horizon = max(lengths)
     terms = np.zeros((len(lengths), horizon))
     for i, length in enumerate(lengths):
         for t in range(length):
-            value = sum(rewards[i][t2] for t2 in range(t, length))
+            value = sum(gamma ** (t2 - t) * rewards[i][t2] for t2 in range(t, length))
             if baseline is not None:
                 value -= baseline[i][t]
             terms[i, t] = value
@@ -134,15 +144,15 @@ def hac_terms(log_probs, original_log_probs, lengths, rewards, alive, values, bo
     return terms
 
 
-def td_value_targets(lengths, rewards, alive, values, bootstrap=None):
-    """TD(0) targets r[t] + V(s_{t+1}) (0 after the relabelled episode unless cut short) for every alive (i, g, t)."""
+def td_value_targets(lengths, rewards, alive, values, bootstrap=None, gamma=1.0):
+    """TD(0) targets r[t] + gamma V(s_{t+1}) (0 after the relabelled episode unless cut short) for every alive (i, g, t)."""
     n_episodes, n_goals = len(lengths), len(rewards[0])
     targets = np.zeros((n_episodes, n_goals, max(lengths)))
     for i in range(n_episodes):
         for g in range(n_goals):
             for t in range(lengths[i]):
                 if alive[i][g][t]:
-                    targets[i, g, t] = rewards[i][g][t] + next_value(values, lengths, alive, i, g, t, bootstrap)
+                    targets[i, g, t] = rewards[i][g][t] + gamma * next_value(values, lengths, alive, i, g, t, bootstrap)
     return targets
 
 

@@ -108,14 +108,16 @@ def test_cut_short_advantage_bootstraps_the_last_state():
 
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("cut_short", [False, True])
-def test_td_and_mc_value_targets_match_reference(seed, cut_short):
+@pytest.mark.parametrize("gamma", [1.0, 0.9])
+def test_td_and_mc_value_targets_match_reference(seed, cut_short, gamma):
     lengths, mask, _, _, rewards, alive, values, _, _ = random_batch(seed)
     bootstrap = random_bootstrap(seed, lengths, alive) if cut_short else None
-    got = hindsight.td_targets(t(rewards), t(values[..., 1:]), t(alive), optional(bootstrap)).numpy()
-    np.testing.assert_allclose(got, reference.td_value_targets(lengths, rewards, alive, values, bootstrap), rtol=1e-12)
+    got = hindsight.td_targets(t(rewards), t(values[..., 1:]), t(alive), optional(bootstrap), gamma).numpy()
+    expected = reference.td_value_targets(lengths, rewards, alive, values, bootstrap, gamma)
+    np.testing.assert_allclose(got, expected, rtol=1e-12)
     original_rewards = rewards[:, 0] * mask
-    got = (hindsight.returns_to_go(t(original_rewards)) * t(mask)).numpy()
-    np.testing.assert_allclose(got, reference.gcpg_terms(lengths, original_rewards), rtol=1e-12)
+    got = (hindsight.returns_to_go(t(original_rewards), gamma) * t(mask)).numpy()
+    np.testing.assert_allclose(got, reference.gcpg_terms(lengths, original_rewards, gamma=gamma), rtol=1e-12)
 
 
 @pytest.mark.parametrize("seed", range(4))

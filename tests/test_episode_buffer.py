@@ -114,8 +114,8 @@ def test_relabelling_matches_per_step_loop(env_id):
     assert bootstrap.any() and batch.terminated.any()
 
 
-@pytest.mark.parametrize("pursued_goal_weight", [0.0, 0.5])
-def test_batched_hpg_loss_matches_loop_over_goals_and_steps(pursued_goal_weight):
+@pytest.mark.parametrize("pursued_goal_weight, gamma", [(0.0, 1.0), (0.5, 1.0), (0.5, 0.8)])
+def test_batched_hpg_loss_matches_loop_over_goals_and_steps(pursued_goal_weight, gamma):
     """The whole pipeline (buffer -> goals -> relabel -> one batched forward -> loss) against plain loops; with a
     pursued-goal weight, plus that weight times the number of goals times GCPG's loss of the pursued goals."""
     model = HPG(
@@ -126,6 +126,7 @@ def test_batched_hpg_loss_matches_loop_over_goals_and_steps(pursued_goal_weight)
         device="cpu",
         policy_kwargs={"net_arch": [16]},
         pursued_goal_weight=pursued_goal_weight,
+        gamma=gamma,
     )
     model.learn(1)  # collect one batch and take one step so the policy is not uniform
     captured = {}
@@ -158,12 +159,11 @@ def test_batched_hpg_loss_matches_loop_over_goals_and_steps(pursued_goal_weight)
             original[i, t] = log_prob(i, t, data.desired_goals[i].numpy())
             for j, goal in enumerate(goals):
                 log_probs[i, j, t] = log_prob(i, t, goal)
-    terms = reference.hpg_terms(
-        log_probs, original, lengths, data.goal_rewards.numpy(), data.goal_alive.numpy(), True, True, True
-    )
+    rewards, alive = data.goal_rewards.numpy(), data.goal_alive.numpy()
+    terms = reference.hpg_terms(log_probs, original, lengths, rewards, alive, True, True, True, gamma=gamma)
     expected = reference.surrogate_loss(log_probs, terms, data.goal_alive.numpy())
     assert data.rewards.sum() > 0  # a pursued goal was reached, so its term counts
-    original_terms = reference.gcpg_terms(lengths, data.rewards.numpy())
+    original_terms = reference.gcpg_terms(lengths, data.rewards.numpy(), gamma=gamma)
     mask = data.action_mask.numpy()
     expected += pursued_goal_weight * len(goals) * reference.surrogate_loss(original, original_terms, mask)
     assert captured["policy loss"] == pytest.approx(expected, rel=1e-5, abs=1e-7)

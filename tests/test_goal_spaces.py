@@ -119,7 +119,8 @@ def test_the_numpy_actor_equals_the_torch_actor_on_multibinary_observations(rela
 
 
 def test_the_relative_goal_input_is_the_goal_its_difference_from_the_achieved_goal_and_its_magnitude():
-    model = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs={**SMALL, "relative_goal": True})
+    with_raw = {**SMALL, "relative_goal": True, "raw_goal": True}
+    model = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs=with_raw)
     obs = {
         "observation": th.tensor([[1.0, 0.0, 1.0, 0.0]]),
         "achieved_goal": th.tensor([[1.0, 0.0, 1.0, 0.0]]),
@@ -129,7 +130,7 @@ def test_the_relative_goal_input_is_the_goal_its_difference_from_the_achieved_go
     expected = [1, 0, 1, 0] + [1, 1, 0, 0] + [0, 1, -1, 0] + [0, 1, 1, 0]
     assert features.tolist() == [[float(x) for x in expected]]
     assert model.policy.critic is None and model.policy.actor.head[0].in_features == 16
-    saved = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs={**SMALL, "relative_goal": True})
+    saved = HPG("MultiInputPolicy", sb3_env("vector"), seed=0, policy_kwargs=with_raw)
     assert saved.policy._get_constructor_parameters()["relative_goal"] is True
 
 
@@ -152,4 +153,4 @@ def test_without_the_raw_goal_the_input_is_the_goals_difference_from_the_achieve
 @pytest.mark.parametrize("policy", ["MultiInputPolicy", "CnnPolicy"])
 def test_a_network_that_would_not_see_the_goal_is_refused(policy):
     with pytest.raises(ValueError, match="raw_goal=False needs relative_goal=True"):
-        HPG(policy, sb3_env("image"), policy_kwargs={**SMALL, "raw_goal": False})
+        HPG(policy, sb3_env("image"), policy_kwargs={**SMALL, "relative_goal": False, "raw_goal": False})

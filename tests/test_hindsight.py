@@ -31,7 +31,9 @@ def random_batch(seed: int, n_episodes: int = 3, n_goals: int = 4, horizon: int 
     return lengths, mask, log_probs, original, rewards, alive, baseline
 
 
-def batched_terms(log_probs, original, mask, rewards, alive, weighted, per_decision, importance_weights, baseline=None):
+def batched_terms(
+    log_probs, original, mask, rewards, alive, weighted, per_decision, importance_weights, baseline=None, gamma=1.0
+):
     lp = th.tensor(log_probs)
     weights = hindsight.hindsight_weights(
         lp,
@@ -42,18 +44,19 @@ def batched_terms(log_probs, original, mask, rewards, alive, weighted, per_decis
         importance_weights=importance_weights,
     )
     b = None if baseline is None else th.tensor(baseline)
-    return hindsight.hpg_return_term(weights, th.tensor(rewards), th.tensor(alive), b)
+    return hindsight.hpg_return_term(weights, th.tensor(rewards), th.tensor(alive), b, gamma)
 
 
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("weighted", [True, False])
 @pytest.mark.parametrize("per_decision", [True, False])
 @pytest.mark.parametrize("with_baseline", [False, True])
-def test_hpg_terms_match_reference(seed, weighted, per_decision, with_baseline):
+@pytest.mark.parametrize("gamma", [1.0, 0.9])
+def test_hpg_terms_match_reference(seed, weighted, per_decision, with_baseline, gamma):
     lengths, mask, log_probs, original, rewards, alive, baseline = random_batch(seed)
     b = baseline if with_baseline else None
-    expected = reference.hpg_terms(log_probs, original, lengths, rewards, alive, weighted, per_decision, True, b)
-    got = batched_terms(log_probs, original, mask, rewards, alive, weighted, per_decision, True, b)
+    expected = reference.hpg_terms(log_probs, original, lengths, rewards, alive, weighted, per_decision, True, b, gamma)
+    got = batched_terms(log_probs, original, mask, rewards, alive, weighted, per_decision, True, b, gamma)
     np.testing.assert_allclose(got.numpy(), expected, rtol=1e-9, atol=1e-12)
 
 
@@ -69,11 +72,13 @@ def test_ablation_without_importance_weights(seed):
 
 @pytest.mark.parametrize("seed", range(3))
 @pytest.mark.parametrize("with_baseline", [False, True])
-def test_gcpg_terms_match_reference(seed, with_baseline):
+@pytest.mark.parametrize("gamma", [1.0, 0.9])
+def test_gcpg_terms_match_reference(seed, with_baseline, gamma):
     lengths, mask, _, _, rewards, _, baseline = random_batch(seed)
     original_rewards, b = rewards[:, 0] * mask, (baseline[:, 0] if with_baseline else None)
-    expected = reference.gcpg_terms(lengths, original_rewards, b)
-    got = hindsight.gcpg_return_term(th.tensor(original_rewards), th.tensor(mask), None if b is None else th.tensor(b))
+    expected = reference.gcpg_terms(lengths, original_rewards, b, gamma)
+    b_tensor = None if b is None else th.tensor(b)
+    got = hindsight.gcpg_return_term(th.tensor(original_rewards), th.tensor(mask), b_tensor, gamma)
     np.testing.assert_allclose(got.numpy(), expected, rtol=1e-12)
 
 

@@ -16,7 +16,8 @@ BITS = "sb3_hindsight/BitFlipping-v0"
 
 def make_policy(**kwargs) -> GoalConditionedPolicy:
     env = make_goal_vec_env(BITS, env_kwargs={"n_bits": 5})
-    return HPG("MultiInputPolicy", env, seed=0, device="cpu", policy_kwargs={"weight_init": "default", **kwargs}).policy
+    policy_kwargs = {"weight_init": "default", "relative_goal": False, **kwargs}  # the inputs OpaqueExtractor reads
+    return HPG("MultiInputPolicy", env, seed=0, device="cpu", policy_kwargs=policy_kwargs).policy
 
 
 class OpaqueExtractor(GoalMlpExtractor):
@@ -121,7 +122,8 @@ def test_action_sampler_falls_back_to_torch_for_other_extractors():
 
 def test_critic_init_std_sets_the_critic_initialisation_only():
     env = make_goal_vec_env(BITS, env_kwargs={"n_bits": 5})
-    policy = HPG("MultiInputPolicy", env, baseline=True, seed=0, policy_kwargs={"critic_init_std": 1e-3}).policy
+    policy_kwargs = {"weight_init": "truncated_normal", "critic_init_std": 1e-3}
+    policy = HPG("MultiInputPolicy", env, baseline=True, seed=0, policy_kwargs=policy_kwargs).policy
     assert policy.critic is not None
     critic_weights = th.cat([p.detach().flatten() for name, p in policy.critic.named_parameters() if "weight" in name])
     actor_weights = th.cat([p.detach().flatten() for name, p in policy.actor.named_parameters() if "weight" in name])

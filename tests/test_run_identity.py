@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 import torch as th
+from torch import nn
 
 from sb3_hindsight import ALGOS, HAC, HAHC, HPG
 from sb3_hindsight.envs import make_goal_vec_env
@@ -85,6 +86,10 @@ def test_a_config_that_leaves_a_hyperparameter_out_means_the_implicit_value_not_
     model = build_model(RunConfig("hpg", ENV, 0, 2, 1, hyperparams=baseline), env)
     assert HPG("MultiInputPolicy", env, baseline=True, policy_kwargs={"net_arch": [16]}).policy.probability_floor == 1e-12
     assert model.policy.probability_floor == 0.0 and model.policy.time_scale == 1.0
+    default = HPG("MultiInputPolicy", env, policy_kwargs={"net_arch": [16]}).policy
+    assert default.activation_fn is nn.ReLU and default.weight_init == "default" and default.relative_goal  # HPG's own
+    assert model.policy.activation_fn is nn.Tanh and model.policy.weight_init == "truncated_normal"
+    assert not model.policy.relative_goal and model.policy.raw_goal
 
 
 def test_committed_runs_keep_their_identity():

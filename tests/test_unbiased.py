@@ -89,6 +89,8 @@ def gradient_samples(n_batches: int, seed: int, **kwargs) -> tuple[np.ndarray, n
         seed=seed,
         device="cpu",
         policy_kwargs={"net_arch": [4], "weight_init": "default"},
+        pursued_goal_weight=0.0,  # eq. 3.6 alone, undiscounted
+        gamma=1.0,
         **kwargs,
     )
     samples = []

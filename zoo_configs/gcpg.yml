@@ -33,6 +33,7 @@ common: &common
   baseline: false
   baseline_learning_rate: !!float 1e-4
   reward_offset: auto
+  gamma: 1.0
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
   <<: *common
@@ -114,6 +115,7 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   learning_rate: !!float 5e-5
   baseline: false
   reward_offset: auto
+  gamma: 1.0
 
 sb3_hindsight/MsPacmanGoal-v0-bs16:
   <<: *mspacman
@@ -134,6 +136,7 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   learning_rate: !!float 5e-5
   baseline: false
   reward_offset: auto
+  gamma: 1.0
 
 sb3_hindsight/FetchPushDiscrete-v0-bs16:
   <<: *fetchpush

@@ -46,6 +46,7 @@ common: &common
   per_decision: true
   importance_weights: true
   pursued_goal_weight: 0.0
+  gamma: 1.0
   reward_offset: auto
 
 sb3_hindsight/BitFlipping8-v0: &bitflip8
@@ -129,6 +130,7 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   per_decision: true
   importance_weights: true
   pursued_goal_weight: 0.0
+  gamma: 1.0
   reward_offset: auto
 
 sb3_hindsight/MsPacmanGoal-v0-bs16:
@@ -155,6 +157,7 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   per_decision: true
   importance_weights: true
   pursued_goal_weight: 0.0
+  gamma: 1.0
   reward_offset: auto
 
 sb3_hindsight/FetchPushDiscrete-v0-bs16:

@@ -117,8 +117,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self.max_active_goals = max_active_goals
         self.critic_learning_rate = critic_learning_rate
         self.reward_offset = reward_offset
-        # The class's default floor goes into the saved policy_kwargs, so a loaded model keeps the one it trained with.
-        policy_kwargs = {"probability_floor": self._default_probability_floor(), **(policy_kwargs or {})}
+        # The class's policy defaults go into the saved policy_kwargs, so a loaded model keeps the ones it trained with.
+        policy_kwargs = {**self._default_policy_kwargs(policy_kwargs or {}), **(policy_kwargs or {})}
         if isinstance(policy, str) and policy in self.policy_aliases:
             # SB3 refuses alias strings other than "MultiInputPolicy" for Dict spaces; ours all take Dict spaces.
             policy = self.policy_aliases[policy]
@@ -157,6 +157,15 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
     def _critic_kind(self) -> str | None:
         """``None``, ``"value"`` or ``"q"``: the critic the policy must carry."""
         return None
+
+    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+        """
+        The class's own defaults of the policy's keyword arguments, where they differ from the policy's.
+
+        :param policy_kwargs: what the user passed (a default may depend on it).
+        :return: keyword arguments that ``policy_kwargs`` overrides.
+        """
+        return {"probability_floor": self._default_probability_floor()}
 
     def _default_probability_floor(self) -> float:
         """The policy's ``probability_floor`` when ``policy_kwargs`` does not set it (0: the exact ``log pi``)."""

@@ -124,37 +124,46 @@ def hindsight_weights(
     return weights.expand_as(mask).masked_fill(~mask, 0.0)
 
 
-def reverse_cumsum(values: th.Tensor) -> th.Tensor:
+def reverse_cumsum(values: th.Tensor, gamma: float = 1.0) -> th.Tensor:
     """
-    ``out[..., t] = sum_{t' >= t} values[..., t']`` along the last dimension.
+    ``out[..., t] = sum_{t' >= t} gamma^(t' - t) values[..., t']`` along the last dimension.
 
-    :param values: any tensor.
+    :param values: any tensor (finite where ``gamma < 1``).
+    :param gamma: discount factor in (0, 1].
     :return: tensor of the same shape.
     """
-    return values.flip(-1).cumsum(-1).flip(-1)
+    if gamma == 1.0:
+        return values.flip(-1).cumsum(-1).flip(-1)
+    steps = th.arange(values.shape[-1], device=values.device)
+    lags = (steps[None, :] - steps[:, None]).to(values.dtype)  # [t, t'] = t' - t
+    discounts = th.where(lags >= 0, gamma ** lags.clamp(min=0), 0.0)
+    return values @ discounts.T
 
 
-def returns_to_go(rewards: th.Tensor) -> th.Tensor:
+def returns_to_go(rewards: th.Tensor, gamma: float = 1.0) -> th.Tensor:
     """
-    Undiscounted return that follows each action: ``sum_{t' >= t} r_{t'+1}`` (eq. 2.43).
+    Return that follows each action: ``sum_{t' >= t} gamma^(t' - t) r_{t'+1}`` (eq. 2.43 at ``gamma = 1``).
 
     :param rewards: ``[..., T]`` reward after each action (0 at padded slots).
+    :param gamma: discount factor in (0, 1].
     :return: ``[..., T]``.
     """
-    return reverse_cumsum(rewards)
+    return reverse_cumsum(rewards, gamma)
 
 
-def weighted_returns(weights: th.Tensor, rewards: th.Tensor) -> th.Tensor:
+def weighted_returns(weights: th.Tensor, rewards: th.Tensor, gamma: float = 1.0) -> th.Tensor:
     """
-    The HPG return term of each action: ``sum_{t' >= t} w[i, g, t'] * r_{t'+1}(g)`` (eq. 3.2 / 3.6).
+    The HPG return term of each action: ``sum_{t' >= t} gamma^(t' - t) w[i, g, t'] * r_{t'+1}(g)`` (eq. 3.2 / 3.6
+    at ``gamma = 1``). Discounting leaves the importance weight of each reward as it is.
 
     A zero reward contributes 0 whatever its weight (an overflowed ordinary weight must not turn it into NaN).
 
     :param weights: ``[E, G, T]`` from :func:`hindsight_weights`.
     :param rewards: ``[E, G, T]`` relabelled rewards.
+    :param gamma: discount factor in (0, 1].
     :return: ``[E, G, T]``.
     """
-    return reverse_cumsum(th.where(rewards != 0, weights * rewards, 0.0))
+    return reverse_cumsum(th.where(rewards != 0, weights * rewards, 0.0), gamma)
 
 
 def policy_gradient_loss(log_probs: th.Tensor, returns: th.Tensor, mask: th.Tensor) -> th.Tensor:
@@ -173,7 +182,9 @@ def policy_gradient_loss(log_probs: th.Tensor, returns: th.Tensor, mask: th.Tens
     return -(log_probs * returns.detach() * mask).sum() / n_episodes
 
 
-def hpg_return_term(weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, baseline: th.Tensor | None = None) -> th.Tensor:
+def hpg_return_term(
+    weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, baseline: th.Tensor | None = None, gamma: float = 1.0
+) -> th.Tensor:
     """
     The factor multiplying ``grad log pi(a_t|s_t,g)`` in HPG (eq. 3.6) and HPG+B (eq. 3.4-3.5).
 
@@ -182,39 +193,50 @@ def hpg_return_term(weights: th.Tensor, rewards: th.Tensor, alive: th.Tensor, ba
     :param alive: ``[E, G, T]`` actions that belong to the relabelled episode.
     :param baseline: optional ``[E, G, T]`` value estimates ``b(s_t, g, t)``; subtracted with the weight
         of the same action, ``w[i, g, t] * b``.
+    :param gamma: discount factor of the return (1: the thesis's undiscounted return).
     :return: ``[E, G, T]`` (zero where not alive).
     """
-    term = weighted_returns(weights, rewards)
+    term = weighted_returns(weights, rewards, gamma)
     if baseline is not None:
         term = term - weights * baseline.detach()
     return term.masked_fill(~alive, 0.0)
 
 
-def gcpg_return_term(rewards: th.Tensor, action_mask: th.Tensor, baseline: th.Tensor | None = None) -> th.Tensor:
+def gcpg_return_term(
+    rewards: th.Tensor, action_mask: th.Tensor, baseline: th.Tensor | None = None, gamma: float = 1.0
+) -> th.Tensor:
     """
     The factor multiplying ``grad log pi(a_t|s_t,g_i)`` in GCPG (eq. 2.43) and GCPG+B (eq. 2.44).
 
     :param rewards: ``[E, T]`` rewards of the original goals.
     :param action_mask: ``[E, T]`` real actions.
     :param baseline: optional ``[E, T]`` value estimates ``b(s_t, g_i, t)``.
+    :param gamma: discount factor of the return (1: the thesis's undiscounted return).
     :return: ``[E, T]``.
     """
-    term = returns_to_go(rewards)
+    term = returns_to_go(rewards, gamma)
     if baseline is not None:
         term = term - baseline.detach()
     return term * action_mask
 
 
-def td_targets(rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None) -> th.Tensor:
+def td_targets(
+    rewards: th.Tensor,
+    next_values: th.Tensor,
+    alive: th.Tensor,
+    bootstrap: th.Tensor | None = None,
+    gamma: float = 1.0,
+) -> th.Tensor:
     """
-    One-step TD(0) targets ``r_{t+1} + V(s_{t+1})``, with ``V = 0`` after the last state of an episode unless its
-    data was cut short there.
+    One-step TD(0) targets ``r_{t+1} + gamma V(s_{t+1})``, with ``V = 0`` after the last state of an episode unless
+    its data was cut short there.
 
     :param rewards: ``[..., T]`` reward after each action.
     :param next_values: ``[..., T]`` value of the state after each action (no gradient).
     :param alive: ``[..., T]`` real actions of the (relabelled) episode.
     :param bootstrap: optional ``[..., T]``, ``True`` at the last action of a relabelled episode whose data was cut
         short (the episode ended at the goal it pursued, not at this one): ``V(s_{t+1})`` counts there too.
+    :param gamma: discount factor (1: the thesis's undiscounted targets).
     :return: ``[..., T]``.
     """
     # The state after the last action is terminal or the horizon: its value is 0 unless the data was cut short.
@@ -222,7 +244,7 @@ def td_targets(rewards: th.Tensor, next_values: th.Tensor, alive: th.Tensor, boo
     next_alive[..., :-1] = alive[..., 1:]
     if bootstrap is not None:
         next_alive = next_alive | bootstrap
-    return (rewards + next_values.detach() * next_alive) * alive
+    return (rewards + gamma * next_values.detach() * next_alive) * alive
 
 
 def bootstrapped_rewards(rewards: th.Tensor, next_values: th.Tensor, bootstrap: th.Tensor) -> th.Tensor:

@@ -234,6 +234,7 @@ IMPLICIT_HYPERPARAMS: dict[str, Any] = {
     "bootstrap_cut_short": False,
     "include_pursued_goals": False,
     "pursued_goal_weight": 0.0,
+    "gamma": 1.0,
 }
 #: The same for the policy's keyword arguments (``policy_kwargs``).
 IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
@@ -244,6 +245,10 @@ IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
     "raw_goal": True,
     "probability_floor": 0.0,
 }
+#: What a config means by leaving out the policy's units and init: the policy's own defaults, which the configs were
+#: written against, not those of an algorithm class (HPG's are ReLU and PyTorch's init). Unlike the values above, a
+#: config states them in its identity when it states them at all, as it always did.
+CONFIG_NETWORK_DEFAULTS: dict[str, Any] = {"activation_fn": "tanh", "weight_init": "truncated_normal"}
 
 
 def _without_implicit_keywords(policy_kwargs: str) -> str:
@@ -290,7 +295,8 @@ def model_hyperparams(hyperparams: Mapping[str, Any], allowed_args: set[str] | N
     """
     The keyword arguments a config gives its model: the stated hyperparameters, the :data:`IMPLICIT_HYPERPARAMS`
     that the algorithm takes and the config leaves out, ``policy_kwargs`` evaluated (:func:`policy_kwargs_from_config`)
-    with the :data:`IMPLICIT_POLICY_KWARGS` it leaves out, and ``learning_rate`` as :func:`learning_rate_from_config`.
+    with the :data:`IMPLICIT_POLICY_KWARGS` and :data:`CONFIG_NETWORK_DEFAULTS` it leaves out, and ``learning_rate`` as
+    :func:`learning_rate_from_config`.
 
     :param hyperparams: a config's model arguments
     :param allowed_args: the algorithm's argument names (:func:`model_arguments`); ``None``: it takes any
@@ -298,7 +304,8 @@ def model_hyperparams(hyperparams: Mapping[str, Any], allowed_args: set[str] | N
     """
     implicit = {k: v for k, v in IMPLICIT_HYPERPARAMS.items() if allowed_args is None or k in allowed_args}
     kwargs = {**implicit, **copy.deepcopy(dict(hyperparams))}
-    kwargs["policy_kwargs"] = {**IMPLICIT_POLICY_KWARGS, **(policy_kwargs_from_config(kwargs.get("policy_kwargs")) or {})}
+    stated = policy_kwargs_from_config(kwargs.get("policy_kwargs")) or {}
+    kwargs["policy_kwargs"] = policy_kwargs_from_config({**IMPLICIT_POLICY_KWARGS, **CONFIG_NETWORK_DEFAULTS, **stated})
     if "learning_rate" in kwargs:
         kwargs["learning_rate"] = learning_rate_from_config(kwargs["learning_rate"])
     return kwargs

@@ -7,9 +7,11 @@ from typing import Any
 
 import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from torch import nn
 
 from sb3_hindsight.common import hindsight
 from sb3_hindsight.common.base import HindsightAlgorithm
+from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
 from sb3_hindsight.common.episode_buffer import HindsightData
 from sb3_hindsight.common.policies import GoalConditionedPolicy
 
@@ -25,8 +27,11 @@ class _PolicyGradient(HindsightAlgorithm):
         batch_size: int = 2,
         baseline: bool = False,
         baseline_learning_rate: float = 1e-5,
+        gamma: float = 1.0,
         **kwargs: Any,
     ) -> None:
+        if not 0.0 < gamma <= 1.0:
+            raise ValueError(f"gamma must be a discount factor in (0, 1], got {gamma}.")
         self.baseline = baseline
         self.baseline_learning_rate = baseline_learning_rate
         super().__init__(
@@ -37,6 +42,7 @@ class _PolicyGradient(HindsightAlgorithm):
             critic_learning_rate=baseline_learning_rate,
             **kwargs,
         )
+        self.gamma = gamma  # after SB3's constructor, which sets its own
 
     def _critic_kind(self) -> str | None:
         return "value" if self.baseline else None
@@ -45,7 +51,7 @@ class _PolicyGradient(HindsightAlgorithm):
         """One Adam step of the value baseline on the original goals, TD(0) target ``r + V(s')`` (as the original code)."""
         assert self.policy.critic_optimizer is not None
         values = self.policy.critic_values(data.observations, data.desired_goals.unsqueeze(1))[:, 0, :, 0]
-        targets = hindsight.td_targets(data.rewards, values[:, 1:], data.action_mask)
+        targets = hindsight.td_targets(data.rewards, values[:, 1:], data.action_mask, gamma=self.gamma)
         mask = data.action_mask.to(values.dtype)
         loss = (((values[:, :-1] - targets) * mask) ** 2).sum() / mask.sum().clamp(min=1.0)
         return self._step(loss, self.policy.critic_optimizer, "baseline loss")
@@ -60,10 +66,14 @@ class HPG(_PolicyGradient):
     the goal the episode pursued, normalised over the batch's episodes (eq. 3.6). ``baseline=True``
     subtracts ``w * b(s_t, g, t)`` (eq. 3.4-3.5), with ``b`` fit on the original goals by TD(0).
 
-    The defaults are the best settings the searches found on bit flipping 8 and empty room at batch size 2
-    (``benchmarks/results/RESULTS.md``): policy rate 1e-3, baseline rate 1e-5, and with a baseline the original
-    code's probability floor (``policy_kwargs=dict(probability_floor=1e-12)``; without it HPG+B collapses after
-    learning on empty room, 13.87 against 19.81).
+    The defaults are the settings that learn from random starts and fixed goals (:doc:`/guide/struggles`), which
+    also beat the thesis's tuned settings on its four tasks at equal episodes: batch size 4, policy rate 3e-4,
+    ``pursued_goal_weight=1``, and a policy of ReLU units with PyTorch's init that sees the goal relative to the
+    achieved goal (``policy_kwargs=dict(activation_fn=nn.ReLU, weight_init="default", relative_goal=True,
+    raw_goal=False)``). With a baseline: baseline rate 1e-5 and the original code's probability floor
+    (``probability_floor=1e-12``; without it HPG+B collapses after learning on empty room, 13.87 against 19.81). The
+    thesis's settings (batch size 2, rate 1e-3, tanh units with weights of std 0.01 and the raw goal) are what the
+    shipped configs of the reproduction state.
 
     :param policy: policy alias or class.
     :param env: GoalEnv (VecEnv, env or env id).
@@ -79,8 +89,10 @@ class HPG(_PolicyGradient):
         together: the loss adds GCPG's on-policy term of each episode's own goal (eq. 2.43, with the baseline if
         any) times this weight times the number of hindsight goals. Eq. 3.6 weighs every achieved goal alike, as if
         the goal distribution were uniform over them; where it is not (SB3's ``BitFlippingEnv`` always pursues all
-        ones), the goals that matter get a vanishing share of the gradient. 0 (the default) is eq. 3.6; 1 is the
-        setting :doc:`/guide/struggles` recommends for such envs.
+        ones), the goals that matter get a vanishing share of the gradient. 0 is eq. 3.6.
+    :param gamma: discount factor of the returns, ``sum_{t' >= t} gamma^(t' - t) r_{t'+1}``, and of the baseline's
+        TD target (the importance weights stay as they are). 1 is the thesis's undiscounted return, under which a goal
+        reached by a detour earns as much as one reached directly.
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -88,15 +100,16 @@ class HPG(_PolicyGradient):
         self,
         policy: str | type[GoalConditionedPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule = 1e-3,
-        batch_size: int = 2,
+        learning_rate: float | Schedule = 3e-4,
+        batch_size: int = 4,
         baseline: bool = False,
         baseline_learning_rate: float = 1e-5,
         max_active_goals: int | None = None,
         weighted: bool = True,
         per_decision: bool = True,
         importance_weights: bool = True,
-        pursued_goal_weight: float = 0.0,
+        pursued_goal_weight: float = 1.0,
+        gamma: float = 0.9,
         **kwargs: Any,
     ) -> None:
         if not (math.isfinite(pursued_goal_weight) and pursued_goal_weight >= 0):
@@ -113,8 +126,21 @@ class HPG(_PolicyGradient):
             baseline=baseline,
             baseline_learning_rate=baseline_learning_rate,
             max_active_goals=max_active_goals,
+            gamma=gamma,
             **kwargs,
         )
+
+    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+        # the relative goal needs one of the package's extractors; the raw goal goes only where it is off
+        extractor = policy_kwargs.get("features_extractor_class")
+        relative_goal = policy_kwargs.get("relative_goal", extractor in (None, GoalMlpExtractor, GoalCnnExtractor))
+        return {
+            **super()._default_policy_kwargs(policy_kwargs),
+            "activation_fn": nn.ReLU,
+            "weight_init": "default",
+            "relative_goal": relative_goal,
+            "raw_goal": not relative_goal,
+        }
 
     def _default_probability_floor(self) -> float:
         return 1e-12 if self.baseline else 0.0
@@ -139,10 +165,10 @@ class HPG(_PolicyGradient):
             values = all_values[:, :n_goals]
             original_values = all_values[:, n_goals] if self.pursued_goal_weight > 0 else None
             stats["baseline_loss"] = self._fit_baseline(data)
-        returns = hindsight.hpg_return_term(weights, data.goal_rewards, data.goal_alive, values)
+        returns = hindsight.hpg_return_term(weights, data.goal_rewards, data.goal_alive, values, self.gamma)
         loss = hindsight.policy_gradient_loss(log_probs, returns, data.goal_alive)
         if self.pursued_goal_weight > 0:
-            original_returns = hindsight.gcpg_return_term(data.rewards, data.action_mask, original_values)
+            original_returns = hindsight.gcpg_return_term(data.rewards, data.action_mask, original_values, self.gamma)
             original_loss = hindsight.policy_gradient_loss(original_log_probs, original_returns, data.action_mask)
             loss = loss + self.pursued_goal_weight * max(n_goals, 1) * original_loss
         stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
@@ -164,6 +190,7 @@ class GCPG(_PolicyGradient):
     :param batch_size: episodes per training step.
     :param baseline: use a value baseline (GCPG+B).
     :param baseline_learning_rate: learning rate of the baseline.
+    :param gamma: discount factor of the returns and of the baseline's TD target (1: eq. 2.43's undiscounted return).
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -178,7 +205,7 @@ class GCPG(_PolicyGradient):
             with th.no_grad():
                 values = self.policy.critic_values(data.states, data.desired_goals.unsqueeze(1))[:, 0, :, 0]
             stats["baseline_loss"] = self._fit_baseline(data)
-        returns = hindsight.gcpg_return_term(data.rewards, data.action_mask, values)
+        returns = hindsight.gcpg_return_term(data.rewards, data.action_mask, values, self.gamma)
         loss = hindsight.policy_gradient_loss(log_probs, returns, data.action_mask)
         stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
         return stats

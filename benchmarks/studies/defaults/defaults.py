@@ -44,7 +44,19 @@ ESTIMATORS: list[tuple[str, type, dict[str, Any]]] = [
 ]
 #: The classes' defaults before they became the searches' best settings.
 OLD_DEFAULTS: dict[type, dict[str, Any]] = {
-    HPG: {"learning_rate": 5e-4, "baseline_learning_rate": 5e-4, "policy_kwargs": {"probability_floor": 0.0}},
+    HPG: {
+        "learning_rate": 5e-4,
+        "baseline_learning_rate": 5e-4,
+        "batch_size": 2,
+        "pursued_goal_weight": 0.0,
+        "gamma": 1.0,
+        "policy_kwargs": {
+            "probability_floor": 0.0,
+            "activation_fn": th.nn.Tanh,
+            "weight_init": "truncated_normal",
+            "relative_goal": False,
+        },
+    },
     GCPG: {"learning_rate": 5e-4, "baseline_learning_rate": 5e-4},
     HAC: {"learning_rate": 5e-4, "critic_learning_rate": 5e-4, "bootstrap_cut_short": False, "include_pursued_goals": False},
     HAHC: {"learning_rate": 5e-4, "critic_learning_rate": 5e-4, "bootstrap_cut_short": False, "include_pursued_goals": False},
