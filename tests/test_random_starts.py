@@ -36,6 +36,14 @@ def test_hpg_with_its_defaults_learns_random_start_random_goal_bit_flipping_in_2
     assert greedy_successes(model, make()) >= 90
 
 
+def test_hpg_with_its_defaults_learns_sb3_bit_flipping_with_image_observations_in_10k_steps():
+    """SB3's image variant through the CNN policy: search seeds 11 and 12 succeed 100 times from 5k steps on
+    (benchmarks/results/random_starts/search/sb3_8.jsonl)."""
+    make = lambda: BitFlippingEnv(n_bits=8, max_steps=8, image_obs_space=True)  # noqa: E731
+    model = HPG("CnnPolicy", DummyVecEnv([make]), seed=11).learn(10_000)
+    assert greedy_successes(model, make()) >= 90
+
+
 def test_hpg_defaults_give_the_policy_relu_units_and_the_relative_goal_unless_told_otherwise():
     policy = HPG("MultiInputPolicy", sb3_env()).policy
     assert (policy.activation_fn, policy.weight_init, policy.relative_goal, policy.raw_goal) == (

@@ -53,12 +53,12 @@ def make_env(env_id: str, n_bits: int, env_kwargs: dict[str, Any], minus_one_rew
     """
     :param env_id: ``"sb3"`` or a registered id of bit flipping.
     :param n_bits: number of bits (and time limit).
-    :param env_kwargs: further options of a registered id.
+    :param env_kwargs: further options of the env (of SB3's: ``discrete_obs_space=True``, for example).
     :param minus_one_reward: wrap a registered id in the -1/0 reward (SB3's env has it already).
     :return: the env.
     """
     if env_id == SB3_ENV:
-        return BitFlippingEnv(n_bits=n_bits, max_steps=n_bits)
+        return BitFlippingEnv(n_bits=n_bits, max_steps=n_bits, **env_kwargs)
     env = gym.make(env_id, n_bits=n_bits, **env_kwargs)
     return MinusOneRewardWrapper(env) if minus_one_reward else env
 
@@ -106,7 +106,16 @@ class SuccessesAt(BaseCallback):
         return True
 
 
-def train(algo: str, env_id: str, n_bits: int, env_kwargs: dict, hyperparams: dict, seed: int, steps: list[int]) -> dict:
+def train(
+    algo: str,
+    env_id: str,
+    n_bits: int,
+    env_kwargs: dict,
+    hyperparams: dict,
+    seed: int,
+    steps: list[int],
+    policy: str = "MultiInputPolicy",
+) -> dict:
     """:return: ``{steps: greedy successes}`` of one run."""
     budget = max(steps)
     if algo == "dqn_her":
@@ -115,7 +124,7 @@ def train(algo: str, env_id: str, n_bits: int, env_kwargs: dict, hyperparams: di
         model: BaseAlgorithm = DQN("MultiInputPolicy", env, replay_buffer_class=HerReplayBuffer, seed=seed, **kwargs)
     else:
         env = DummyVecEnv([lambda: make_env(env_id, n_bits, env_kwargs)])
-        model = ALGOS[algo]("MultiInputPolicy", env, seed=seed, **hyperparams)
+        model = ALGOS[algo](policy, env, seed=seed, **hyperparams)
     callback = SuccessesAt(make_env(env_id, n_bits, env_kwargs), steps)
     model.learn(budget, callback=callback)
     callback.evaluate_due()
@@ -129,12 +138,11 @@ def main() -> None:
     parser.add_argument("--eval-at", type=int, nargs="+", default=[20_000], help="env step counts to evaluate at")
     parser.add_argument("--n-bits", type=int, default=8)
     parser.add_argument("--env", default=SB3_ENV, help=f"{SB3_ENV!r} (SB3's BitFlippingEnv) or a registered id")
-    parser.add_argument("--env-kwargs", default="dict()", help="options of a registered id, a dict(...) expression")
+    parser.add_argument("--env-kwargs", default="dict()", help="options of the env, a dict(...) expression")
     parser.add_argument("--hyperparams", default="dict()", help="constructor arguments, a dict(...) expression")
+    parser.add_argument("--policy", default="MultiInputPolicy", help="our algorithms' policy (CnnPolicy for images)")
     parser.add_argument("--out", required=True, help="JSON-lines file the runs are appended to")
     args = parser.parse_args()
-    if args.env == SB3_ENV and args.env_kwargs != "dict()":
-        parser.error("--env-kwargs applies to a registered id; SB3's env takes only --n-bits.")
     th.set_num_threads(1)
     names = {"dict": dict, "nn": nn, "th": th}
     hyperparams = eval(args.hyperparams, names)  # noqa: S307 - rl-zoo's convention
@@ -146,11 +154,12 @@ def main() -> None:
         "n_bits": args.n_bits,
         "eval_at": args.eval_at,
         "hyperparams": args.hyperparams,
+        **({"policy": args.policy} if args.policy != "MultiInputPolicy" else {}),
     }
     provenance = json.loads(to_json(run_metadata(config)))  # the code as it starts, not as it ends
     for seed in args.seeds:
         start = time.perf_counter()
-        successes = train(args.algo, args.env, args.n_bits, env_kwargs, hyperparams, seed, args.eval_at)
+        successes = train(args.algo, args.env, args.n_bits, env_kwargs, hyperparams, seed, args.eval_at, args.policy)
         record = {**provenance, "seed": seed, "successes": successes, "seconds": time.perf_counter() - start}
         print(
             f"{args.algo} {args.env} {args.env_kwargs} {args.hyperparams} seed {seed}: {successes} ({record['seconds']:.0f} s)"
