@@ -82,6 +82,39 @@ def evaluate_greedy(
     return returns, lengths, successes
 
 
+def success_by_goal_group(model: BaseAlgorithm, env_id: str, n_episodes: int = 2000, seed: int = 0) -> dict[str, dict]:
+    """
+    Greedy success of one episode per sub-env of a grid world, by where the goal lies from the start (same room, an
+    adjacent room, a far room, a door: :func:`~sb3_hindsight.envs.grid_world.goal_groups`).
+
+    :param model: the agent.
+    :param env_id: a grid-world id (``sb3_hindsight/FourRooms-v0``, ``sb3_hindsight/EmptyRoom-v0``).
+    :param n_episodes: greedy episodes.
+    :param seed: seed of the evaluation envs.
+    :return: ``{group: {"episodes": n, "success_rate": rate}}`` for every group with an episode, nearest first.
+    """
+    import gymnasium as gym
+
+    from sb3_hindsight.envs import make_goal_vec_env
+    from sb3_hindsight.envs.grid_world import GOAL_GROUPS, goal_groups
+
+    layout = gym.make(env_id).unwrapped.layout  # type: ignore[attr-defined]
+    first = make_goal_vec_env(env_id, n_envs=n_episodes, seed=seed).reset()  # the episodes evaluate_greedy runs
+    assert isinstance(first, dict)
+
+    def cells(positions: np.ndarray) -> np.ndarray:
+        rows, cols = np.asarray(positions, dtype=np.int64).T
+        return rows * layout.shape[1] + cols
+
+    groups = goal_groups(layout, cells(first["observation"]), cells(first["desired_goal"]))
+    _, _, successes = evaluate_greedy(model, make_goal_vec_env(env_id, n_envs=n_episodes, seed=seed))
+    return {
+        group: {"episodes": int((groups == group).sum()), "success_rate": float(successes[groups == group].mean())}
+        for group in GOAL_GROUPS
+        if (groups == group).any()
+    }
+
+
 def _atomic_savez(path: Path, **arrays: Any) -> None:
     """
     :param path: destination (written to a temporary file in the same folder, then renamed over ``path``)

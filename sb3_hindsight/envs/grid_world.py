@@ -131,6 +131,68 @@ def get_layout(layout: str | GridLayout) -> GridLayout:
     return LAYOUTS[layout]()
 
 
+#: The groups of :func:`goal_groups`, nearest first.
+GOAL_GROUPS = ("same room", "adjacent room", "far room", "door")
+
+
+def room_labels(layout: GridLayout) -> np.ndarray:
+    """
+    The room of every cell: the connected free cells once the doors are taken out. A door is a free cell with a wall
+    (or the grid's edge) on both sides along one axis and free cells on both sides along the other.
+
+    :param layout: the layout.
+    :return: ``(n_rows, n_cols)`` int array: rooms 0, 1, ..., -1 for walls, -2 for doors.
+    """
+    walls = layout.walls
+    blocked = np.pad(walls, 1, constant_values=True)  # the edge counts as a wall
+    up, down, left, right = blocked[:-2, 1:-1], blocked[2:, 1:-1], blocked[1:-1, :-2], blocked[1:-1, 2:]
+    doors = ~walls & ((up & down & ~left & ~right) | (left & right & ~up & ~down))
+    labels = np.where(walls, -1, np.where(doors, -2, -3))
+    n_rooms = 0
+    for start in zip(*np.nonzero(labels == -3), strict=True):
+        if labels[start] != -3:
+            continue
+        stack = [start]
+        labels[start] = n_rooms
+        while stack:
+            row, col = stack.pop()
+            for d_row, d_col in ACTION_DELTAS:
+                r, c = row + d_row, col + d_col
+                if 0 <= r < labels.shape[0] and 0 <= c < labels.shape[1] and labels[r, c] == -3:
+                    labels[r, c] = n_rooms
+                    stack.append((r, c))
+        n_rooms += 1
+    return labels
+
+
+def goal_groups(layout: GridLayout, start_cells: np.ndarray, goal_cells: np.ndarray) -> np.ndarray:
+    """
+    Where each goal lies from its episode's start: ``"same room"``, ``"adjacent room"`` (one door away), ``"far room"``
+    or ``"door"`` (the goal is a door cell).
+
+    :param layout: the layout.
+    :param start_cells: ``(N,)`` flat start cells.
+    :param goal_cells: ``(N,)`` flat goal cells.
+    :return: ``(N,)`` array of names from :data:`GOAL_GROUPS`.
+    """
+    labels = room_labels(layout).ravel()
+    n_rooms = int(labels.max()) + 1
+    adjacent = np.eye(n_rooms, dtype=bool)
+    for door in np.flatnonzero(labels == -2):
+        rooms = {int(labels[layout.next_cell[door, a]]) for a in range(len(ACTION_DELTAS))} - {-1, -2}
+        for a in rooms:
+            for b in rooms:
+                adjacent[a, b] = True
+    start_rooms, goal_rooms = labels[np.asarray(start_cells)], labels[np.asarray(goal_cells)]
+    if (start_rooms < 0).any():
+        raise ValueError(f"Layout {layout.name!r}: every start cell must lie in a room, not on a wall or a door.")
+    safe_goal_rooms = np.maximum(goal_rooms, 0)
+    same = start_rooms == goal_rooms
+    next_door = adjacent[start_rooms, safe_goal_rooms] & ~same
+    names = np.where(same, GOAL_GROUPS[0], np.where(next_door, GOAL_GROUPS[1], GOAL_GROUPS[2]))
+    return np.where(goal_rooms == -2, GOAL_GROUPS[3], names)
+
+
 def render_grid_rgb(layout: GridLayout, cell: int, goal_cell: int, pixels: int = 8) -> np.ndarray:
     """
     Picture of one grid-world state: walls black, floor white, goal green, agent blue.
