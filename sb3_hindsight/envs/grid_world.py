@@ -179,10 +179,10 @@ def goal_groups(layout: GridLayout, start_cells: np.ndarray, goal_cells: np.ndar
     n_rooms = int(labels.max()) + 1
     adjacent = np.eye(n_rooms, dtype=bool)
     for door in np.flatnonzero(labels == -2):
-        rooms = {int(labels[layout.next_cell[door, a]]) for a in range(len(ACTION_DELTAS))} - {-1, -2}
-        for a in rooms:
-            for b in rooms:
-                adjacent[a, b] = True
+        rooms = {int(labels[layout.next_cell[door, action]]) for action in range(len(ACTION_DELTAS))} - {-1, -2}
+        for first in rooms:
+            for second in rooms:
+                adjacent[first, second] = True
     start_rooms, goal_rooms = labels[np.asarray(start_cells)], labels[np.asarray(goal_cells)]
     if (start_rooms < 0).any():
         raise ValueError(f"Layout {layout.name!r}: every start cell must lie in a room, not on a wall or a door.")
