@@ -30,7 +30,7 @@ def test_hpg_with_its_defaults_learns_sb3_bit_flipping_in_20k_steps():
 
 
 def test_hpg_with_its_defaults_learns_random_start_random_goal_bit_flipping_in_20k_steps():
-    """The thesis's settings: 0-3 successes; HPG's defaults on seed 5 of the benchmark: 55, 100, 100 at 5k, 10k, 20k."""
+    """The thesis's settings: 0-3 successes; HPG's defaults on seed 5 of the benchmark: 95, 100, 100 at 5k, 10k, 20k."""
     make = lambda: gym.make("sb3_hindsight/BitFlipping-v0", n_bits=8, start="uniform")  # noqa: E731
     model = HPG("MultiInputPolicy", DummyVecEnv([make]), seed=5).learn(20_000)
     assert greedy_successes(model, make()) >= 90
