@@ -8,6 +8,7 @@ from sb3_hindsight.envs import register_envs
 from sb3_hindsight.hac import HAC
 from sb3_hindsight.hahc import HAHC
 from sb3_hindsight.hpg import GCPG, HPG
+from sb3_hindsight.hppo import HPPO
 
 try:
     __version__ = version("sb3_hindsight")
@@ -16,6 +17,6 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
 
 register_envs()
 
-ALGOS: dict[str, type[BaseAlgorithm]] = {"hpg": HPG, "gcpg": GCPG, "hac": HAC, "hahc": HAHC}
+ALGOS: dict[str, type[BaseAlgorithm]] = {"hpg": HPG, "gcpg": GCPG, "hac": HAC, "hahc": HAHC, "hppo": HPPO}
 
-__all__ = ["ALGOS", "GCPG", "HAC", "HAHC", "HPG", "__version__", "register_envs"]
+__all__ = ["ALGOS", "GCPG", "HAC", "HAHC", "HPG", "HPPO", "__version__", "register_envs"]

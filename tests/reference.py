@@ -218,3 +218,57 @@ def masked_mse(predictions, targets, mask):
             total += (predictions[index] - targets[index]) ** 2
             count += 1
     return total / max(count, 1)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# HPPO
+# ---------------------------------------------------------------------------------------------------------------
+def td_error(rewards, values, lengths, alive, i, g, t, bootstrap=None, gamma=1.0):
+    """delta = r[t] + gamma V(s_{t+1}) - V(s_t) (V(s_{t+1}) as next_value)."""
+    return rewards[i][g][t] + gamma * next_value(values, lengths, alive, i, g, t, bootstrap) - values[i][g][t]
+
+
+def hindsight_gae_terms(log_probs, original_log_probs, lengths, rewards, alive, values, bootstrap, gamma, gae_lambda):
+    """A(i,g,t) = sum_{t' >= t} (gamma lambda)^(t' - t) w(i,g,t') delta(i,g,t'), w of eq. 3.6, over the relabelled episode."""
+    n_episodes, n_goals = len(lengths), len(log_probs[0])
+    terms = np.zeros((n_episodes, n_goals, max(lengths)))
+    for i in range(n_episodes):
+        for g in range(n_goals):
+            for t in range(lengths[i]):
+                if not alive[i][g][t]:
+                    continue
+                for t2 in range(t, lengths[i]):
+                    if alive[i][g][t2]:
+                        weight = weighted_per_decision_weight(log_probs, original_log_probs, lengths, i, g, t2)
+                        delta = td_error(rewards, values, lengths, alive, i, g, t2, bootstrap, gamma)
+                        terms[i, g, t] += (gamma * gae_lambda) ** (t2 - t) * weight * delta
+    return terms
+
+
+def vtrace_targets(log_probs, original_log_probs, lengths, rewards, alive, values, bootstrap, gamma, gae_lambda):
+    """
+    v(i,g,t) = V(s_t) + sum_{t' >= t} gamma^(t' - t) (prod_{t <= j < t'} lambda min(1, rho_j)) min(1, rho_t') delta_t',
+    rho_j = pi(a_j|s_j,g) / pi(a_j|s_j,g_i), over the relabelled episode.
+    """
+    n_episodes, n_goals = len(lengths), len(log_probs[0])
+    targets = np.zeros((n_episodes, n_goals, max(lengths)))
+
+    def truncated(i, g, j):
+        return min(1.0, math.exp(log_probs[i][g][j] - original_log_probs[i][j]))
+
+    for i in range(n_episodes):
+        for g in range(n_goals):
+            for t in range(lengths[i]):
+                if not alive[i][g][t]:
+                    continue
+                target = values[i][g][t]
+                for t2 in range(t, lengths[i]):
+                    if not alive[i][g][t2]:
+                        break
+                    trace = 1.0
+                    for j in range(t, t2):
+                        trace *= gae_lambda * truncated(i, g, j)
+                    delta = td_error(rewards, values, lengths, alive, i, g, t2, bootstrap, gamma)
+                    target += gamma ** (t2 - t) * trace * truncated(i, g, t2) * delta
+                targets[i, g, t] = target
+    return targets

@@ -199,9 +199,13 @@ def test_config_entries_and_overrides():
     assert resolve_run_config("hpg", ENV, label="X").run_hash() == bs2.run_hash()  # labels do not change results
 
 
+#: the thesis's algorithms, whose configs hold its batch sizes 2 and 16
+THESIS_ALGOS = ("hpg", "gcpg", "hac", "hahc")
+
+
 def test_shipped_zoo_configs_follow_the_thesis_protocol():
     files = sorted(default_config_dir().glob("*.yml"))
-    assert {f.stem for f in files} >= {"hpg", "gcpg", "hac", "hahc"}
+    assert {f.stem for f in files} >= {*THESIS_ALGOS, "hppo"}
     envs = [ENV, "sb3_hindsight/BitFlipping16-v0", "sb3_hindsight/EmptyRoom-v0", "sb3_hindsight/FourRooms-v0"]
     for path in files:
         entries = load_config_file(path)
@@ -216,7 +220,18 @@ def test_shipped_zoo_configs_follow_the_thesis_protocol():
                 assert policy_kwargs_from_config(config.hyperparams["policy_kwargs"])["net_arch"] == [256, 256]
                 if path.stem in ("hac", "hahc"):
                     assert {"critic", "critic_learning_rate"} <= set(config.hyperparams)
-        assert f"{envs[0]}-bs16" in entries
+        if path.stem in THESIS_ALGOS:
+            assert f"{envs[0]}-bs16" in entries
+
+
+def test_hppo_config_has_the_thesis_budgets_in_episodes():
+    """HPPO's batches are larger than the thesis's: its entries keep the thesis's episodes (batch size 2's budget)."""
+    thesis = load_config_file(default_config_dir() / "hpg.yml")
+    for env_id, entry in load_config_file(default_config_dir() / "hppo.yml").items():
+        if env_id == "common":
+            continue
+        assert entry["n_batches"] * entry["batch_size"] == thesis[env_id]["n_batches"] * thesis[env_id]["batch_size"]
+        assert entry["n_batches"] == 100 * entry["eval_freq"]
 
 
 def test_zoo_entry_point(tmp_path):

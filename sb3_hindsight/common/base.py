@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import math
 import pathlib
 import warnings
 from collections.abc import Iterable
@@ -15,10 +16,13 @@ from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.vec_env import VecEnv
+from torch import nn
 
 from sb3_hindsight.common import hindsight
+from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
 from sb3_hindsight.common.episode_buffer import (
     DESIRED_KEY,
+    EpisodeBatch,
     EpisodeBuffer,
     HindsightData,
     check_finite,
@@ -46,6 +50,33 @@ def _make_env(env: GymEnv | str, n_envs: int, seed: int | None) -> GymEnv:
 
         return make_goal_vec_env(env, n_envs=n_envs, seed=seed)
     return env
+
+
+def check_discount(gamma: float) -> None:
+    """Refuse a discount factor outside (0, 1]."""
+    if not 0.0 < gamma <= 1.0:
+        raise ValueError(f"gamma must be a discount factor in (0, 1], got {gamma}.")
+
+
+def check_pursued_goal_weight(weight: float) -> float:
+    """:return: the pursued goals' weight as a float; refuse one that is not a finite number >= 0."""
+    if not (math.isfinite(weight) and weight >= 0):
+        raise ValueError(f"pursued_goal_weight must be a finite number >= 0, got {weight}.")
+    return float(weight)
+
+
+def relative_goal_network(policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """
+    The policy defaults that learn from random starts and fixed goals (:doc:`/guide/struggles`): ReLU units with
+    PyTorch's init, seeing the goal relative to the achieved goal instead of the raw goal. The relative goal needs one
+    of the package's extractors, so with another one it is off and the raw goal stays.
+
+    :param policy_kwargs: what the user passed.
+    :return: keyword arguments that ``policy_kwargs`` overrides.
+    """
+    extractor = policy_kwargs.get("features_extractor_class")
+    relative_goal = policy_kwargs.get("relative_goal", extractor in (None, GoalMlpExtractor, GoalCnnExtractor))
+    return {"activation_fn": nn.ReLU, "weight_init": "default", "relative_goal": relative_goal, "raw_goal": not relative_goal}
 
 
 class HindsightAlgorithm(OnPolicyAlgorithm):
@@ -281,7 +312,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         batch = self.rollout_buffer.get()
         offset = self._reward_offset_value
         if self.hindsight:
-            goals = hindsight_goals(batch, self.max_active_goals, self._goal_rng, self.include_pursued_goals)
+            goals = self._select_goals(
+                batch, hindsight_goals(batch, self.max_active_goals, self._goal_rng, self.include_pursued_goals)
+            )
             goal_rewards, goal_alive, goal_bootstrap = relabel(
                 batch, goals, self._compute_reward, self._compute_terminated, offset
             )
@@ -292,6 +325,16 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         check_finite(batch, goal_rewards, self._env_name)
         batch.rewards = (batch.rewards + offset) * batch.action_mask
         return to_torch(batch, goals, goal_rewards, goal_alive, goal_bootstrap, self.device)
+
+    def _select_goals(self, batch: EpisodeBatch, goals: np.ndarray) -> np.ndarray:
+        """
+        The hindsight goals a batch is relabelled with, from its goal set (all of them here).
+
+        :param batch: the episodes.
+        :param goals: ``[G, *goal shape]`` the batch's hindsight goal set.
+        :return: ``[G', *goal shape]``.
+        """
+        return goals
 
     def train(self) -> None:
         """One training step on the next batch of whole episodes."""
@@ -326,8 +369,12 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
                 "batch stay finite)."
             )
 
-    def _step(self, loss: th.Tensor, optimizer: th.optim.Optimizer, name: str) -> float:
-        """Back-propagate ``loss`` and step ``optimizer``, refusing non-finite losses before any change."""
+    def _step(self, loss: th.Tensor, optimizer: th.optim.Optimizer, name: str, max_grad_norm: float | None = None) -> float:
+        """
+        Back-propagate ``loss`` and step ``optimizer``, refusing non-finite losses before any change.
+
+        :param max_grad_norm: clip the gradient of the optimiser's parameters to this norm first (``None``: no clipping).
+        """
         value = float(loss.detach())
         if not np.isfinite(value):
             raise RuntimeError(
@@ -336,6 +383,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             )
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
+        if max_grad_norm is not None:
+            th.nn.utils.clip_grad_norm_([p for group in optimizer.param_groups for p in group["params"]], max_grad_norm)
         optimizer.step()
         return value
 

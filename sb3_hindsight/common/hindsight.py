@@ -280,9 +280,11 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
 # Values are indexed by state: ``values[..., t]`` is ``V(s_t, g, t)`` for ``t = 0 .. T`` (``T + 1`` slots, the last
 # one the state after the final action), while rewards and masks are indexed by action as above.
 # ---------------------------------------------------------------------------------------------------------------
-def td_advantages(rewards: th.Tensor, values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None) -> th.Tensor:
+def td_advantages(
+    rewards: th.Tensor, values: th.Tensor, alive: th.Tensor, bootstrap: th.Tensor | None = None, gamma: float = 1.0
+) -> th.Tensor:
     """
-    The one-step advantage estimate ``r_{t+1}(g) + V(s_{t+1}, g, t+1) - V(s_t, g, t)`` of eq. 3.9.
+    The one-step advantage estimate ``r_{t+1}(g) + gamma V(s_{t+1}, g, t+1) - V(s_t, g, t)`` of eq. 3.9 (``gamma = 1``).
 
     ``V(s_{t+1})`` is 0 when the relabelled episode ended with ``a_t`` (the goal was achieved) or ``s_{t+1}`` is
     the episode's last state, unless the data was cut short there (see :func:`td_targets`).
@@ -291,10 +293,11 @@ def td_advantages(rewards: th.Tensor, values: th.Tensor, alive: th.Tensor, boots
     :param values: ``[..., T + 1]`` state values ``V(s_0) .. V(s_T)`` (no gradient flows).
     :param alive: ``[..., T]`` actions of the (relabelled) episode.
     :param bootstrap: optional ``[..., T]`` last actions of cut-short relabelled episodes.
+    :param gamma: discount factor.
     :return: ``[..., T]`` (zero where not alive).
     """
     values = values.detach()
-    return td_targets(rewards, values[..., 1:], alive, bootstrap) - values[..., :-1] * alive
+    return td_targets(rewards, values[..., 1:], alive, bootstrap, gamma) - values[..., :-1] * alive
 
 
 def hac_advantage_term(weights: th.Tensor, advantages: th.Tensor, alive: th.Tensor) -> th.Tensor:
@@ -423,3 +426,111 @@ def critic_regression_loss(predictions: th.Tensor, targets: th.Tensor, mask: th.
     mask = mask.to(predictions.dtype).expand_as(predictions)
     errors = (predictions - targets.detach()) * mask
     return (errors**2).sum() / mask.sum().clamp(min=1.0)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# HPPO: the clipped surrogate of the hindsight advantages, reused over epochs
+#
+# ``values`` are indexed by state as for the actor-critics. The goal dimension ``G`` may hold any goals, the pursued
+# ones included; ``weights`` are then the importance weights of each column (1 for a pursued goal).
+# ---------------------------------------------------------------------------------------------------------------
+def hindsight_gae(
+    weights: th.Tensor, deltas: th.Tensor, alive: th.Tensor, gamma: float = 1.0, gae_lambda: float = 1.0
+) -> th.Tensor:
+    """
+    Weighted per-decision GAE: ``A[i, g, t] = sum_{t' >= t} (gamma lambda)^(t' - t) w[i, g, t'] delta[i, g, t']``.
+
+    Each TD error carries the importance weight of its own action, as HPG's rewards do (eq. 3.6). The limits are the
+    existing estimators: ``lambda = 0`` is HAC's ``w * delta`` (eq. 3.9), and with ``V = 0`` (``delta = r``) and
+    ``lambda = 1`` it is HPG's return term. On-policy (every weight 1) it is Schulman et al.'s GAE.
+
+    :param weights: ``[E, G, T]`` importance weights (no gradient).
+    :param deltas: ``[E, G, T]`` TD errors from :func:`td_advantages`.
+    :param alive: ``[E, G, T]`` actions of the relabelled episodes.
+    :param gamma: discount factor.
+    :param gae_lambda: GAE's lambda in [0, 1].
+    :return: ``[E, G, T]`` (zero where not alive).
+    """
+    return weighted_returns(weights.detach(), deltas.detach(), gamma * gae_lambda).masked_fill(~alive, 0.0)
+
+
+def vtrace_targets(
+    values: th.Tensor,
+    deltas: th.Tensor,
+    step_log_ratios: th.Tensor,
+    alive: th.Tensor,
+    gamma: float = 1.0,
+    gae_lambda: float = 1.0,
+) -> th.Tensor:
+    """
+    Value targets of every goal from the behaviour of the goals pursued: V-trace (Espeholt et al., 2018) with
+    truncated per-decision ratios, ``v_t = V_t + sum_{t' >= t} gamma^(t' - t) (prod_{t <= j < t'} c_j) rho_t' delta_t'``,
+    ``rho_j = min(1, pi(a_j|s_j,g) / pi(a_j|s_j,g_i))`` and ``c_j = lambda rho_j``.
+
+    The truncation keeps every target within a bounded multiple of the returns whatever the log-ratios (weighted
+    importance sampling would need the whole batch). On-policy (every ratio 1) it is the lambda-return,
+    GAE's advantage plus ``V`` (what PPO regresses on).
+
+    :param values: ``[E, G, T + 1]`` state values ``V(s_0) .. V(s_T)`` (no gradient).
+    :param deltas: ``[E, G, T]`` TD errors from :func:`td_advantages` (zero where not alive).
+    :param step_log_ratios: ``[E, G, T]`` ``log pi(a_t|s_t,g) - log pi(a_t|s_t,g_i)`` of each action alone.
+    :param alive: ``[E, G, T]`` actions of the relabelled episodes.
+    :param gamma: discount factor.
+    :param gae_lambda: lambda in [0, 1].
+    :return: ``[E, G, T]`` targets of ``V(s_t, g, t)`` (zero where not alive); they carry no gradient.
+    """
+    truncated = th.exp(step_log_ratios.detach().clamp(max=0.0)) * alive
+    deltas = deltas.detach()
+    corrections = th.zeros_like(deltas)
+    following = th.zeros_like(deltas[..., 0])  # v_{t+1} - V_{t+1}: 0 once the relabelled episode is over
+    for t in reversed(range(deltas.shape[-1])):
+        following = truncated[..., t] * (deltas[..., t] + gamma * gae_lambda * following)
+        corrections[..., t] = following
+    return (values[..., :-1].detach() + corrections) * alive
+
+
+#: the bound of the log-ratio in :func:`clipped_surrogate_loss` (a ratio of about 5e8)
+MAX_LOG_RATIO = 20.0
+
+
+def clipped_surrogate_loss(
+    log_probs: th.Tensor, old_log_probs: th.Tensor, advantages: th.Tensor, mask: th.Tensor, clip_range: float, scale: float
+) -> th.Tensor:
+    """
+    PPO's clipped surrogate ``-scale * sum min(r A, clip(r, 1 - eps, 1 + eps) A)``, ``r = pi(a|s,g) / pi_old(a|s,g)``.
+
+    The ratio is taken under the same goal as the advantage, so a hindsight goal's advantage (which carries its
+    importance weight against the goal pursued, fixed during the epochs) is bounded by its own trust region. The
+    log-ratio is clamped to ``+-MAX_LOG_RATIO``, so the loss stays finite where an old probability had underflowed. At
+    ``pi = pi_old`` the gradient is ``-scale * sum A grad log pi``: with ``scale = 1 / E`` that of
+    :func:`policy_gradient_loss`.
+
+    :param log_probs: ``[...]`` ``log pi(a|s,g)`` (with gradient).
+    :param old_log_probs: same shape, ``log pi_old(a|s,g)`` of the policy that collected the batch.
+    :param advantages: same shape (no gradient).
+    :param mask: same shape, which terms count.
+    :param clip_range: ``eps``.
+    :param scale: factor of the sum (``1 / E`` for the estimator's own scale, ``1 / n`` for a mean).
+    :return: scalar loss.
+    """
+    # A row whose old probability underflowed to e^-100 can reach any ratio after one step: bounding the log-ratio keeps
+    # the loss finite, and past e^20 the row is so far out of the trust region that its gradient may as well stop.
+    ratio = th.exp((log_probs - old_log_probs.detach()).clamp(-MAX_LOG_RATIO, MAX_LOG_RATIO))
+    advantages = advantages.detach()
+    surrogate = th.min(ratio * advantages, ratio.clamp(1.0 - clip_range, 1.0 + clip_range) * advantages)
+    return -th.where(mask, surrogate, 0.0).sum() * scale
+
+
+def approx_kl(log_probs: th.Tensor, old_log_probs: th.Tensor, mask: th.Tensor) -> th.Tensor:
+    """
+    The ``KL(pi_old || pi)`` estimate ``mean((r - 1) - log r)`` over the terms that count (Schulman's k3, as SB3's PPO).
+
+    :param log_probs: ``[...]`` ``log pi(a|s,g)``.
+    :param old_log_probs: same shape, ``log pi_old(a|s,g)``.
+    :param mask: same shape.
+    :return: scalar tensor, no gradient (0 when nothing counts).
+    """
+    log_ratio = (log_probs - old_log_probs).detach()[mask]
+    if log_ratio.numel() == 0:
+        return log_ratio.new_zeros(())
+    return (th.exp(log_ratio) - 1.0 - log_ratio).mean()

@@ -210,6 +210,12 @@ class NumpyMlpActor:
         return np.minimum((cumulative < uniform).sum(axis=1), self.n_actions - 1)
 
 
+def _taken(log_probs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+    """Entries ``[E, G, T]`` of the actions taken, from ``log_probs`` ``[E, G, T, n_actions]`` and ``actions`` ``[E, T]``."""
+    index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
+    return log_probs.gather(-1, index).squeeze(-1)
+
+
 class GoalConditionedPolicy(BasePolicy):
     """
     Softmax policy ``pi(a | s, g)`` with an optional goal-conditional critic of ``(state, goal, time step)``.
@@ -488,9 +494,7 @@ class GoalConditionedPolicy(BasePolicy):
         """
         n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
         if action_mask is None or n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
-            log_probs = self.action_log_probs(self.goal_logits(obs, goals))
-            index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
-            return log_probs.gather(-1, index).squeeze(-1)
+            return _taken(self.action_log_probs(self.goal_logits(obs, goals)), actions)
         # Each real (episode, step) becomes a one-step "episode" with its episode's goals: [R, 1, ...] states.
         episode_idx, step_idx = action_mask.nonzero(as_tuple=True)
         rows = {key: value[episode_idx, step_idx].unsqueeze(1) for key, value in obs.items()}
@@ -498,6 +502,23 @@ class GoalConditionedPolicy(BasePolicy):
         out = row_log_probs.new_zeros(actions.shape[0], goals.shape[1], actions.shape[1])
         out[episode_idx, :, step_idx] = row_log_probs[..., 0]
         return out
+
+    def evaluate_goal_actions(
+        self, obs: dict[str, th.Tensor], goals: th.Tensor, actions: th.Tensor
+    ) -> tuple[th.Tensor, th.Tensor]:
+        """
+        ``log pi(a_t | s_t, g)`` and the entropy of ``pi(. | s_t, g)`` for every episode, goal and step, from one forward.
+
+        :param obs: raw observation dict, each value ``[E, T, ...]``.
+        :param goals: ``[E, G, *goal shape]`` raw goals.
+        :param actions: ``[E, T]`` action indices.
+        :return: log-probabilities ``[E, G, T]`` (with the probability floor, as the updates use them) and entropies
+            ``[E, G, T]`` (exact).
+        """
+        logits = self.goal_logits(obs, goals)
+        exact = th.log_softmax(logits, dim=-1)
+        entropy = -(exact.exp() * exact).sum(-1)
+        return _taken(self.action_log_probs(logits), actions), entropy
 
     def goal_action_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
         """

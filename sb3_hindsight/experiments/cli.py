@@ -36,7 +36,7 @@ PROG = "sb3-hindsight"
 
 
 def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--algo", required=True, help="algorithm: a key of sb3_hindsight.ALGOS (hpg, gcpg, hac, hahc)")
+    parser.add_argument("--algo", required=True, help="algorithm: a key of sb3_hindsight.ALGOS (hpg, gcpg, hac, hahc, hppo)")
     parser.add_argument("--env", required=True, help="environment id, e.g. sb3_hindsight/FourRooms-v0")
     parser.add_argument(
         "-conf", "--conf-file", default=None, help="rl-zoo style yaml of hyperparameters (default: zoo_configs/<algo>.yml)"

@@ -235,6 +235,7 @@ IMPLICIT_HYPERPARAMS: dict[str, Any] = {
     "include_pursued_goals": False,
     "pursued_goal_weight": 0.0,
     "gamma": 1.0,
+    "value_replay": 0,
 }
 #: The same for the policy's keyword arguments (``policy_kwargs``).
 IMPLICIT_POLICY_KWARGS: dict[str, Any] = {

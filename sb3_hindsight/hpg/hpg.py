@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
-from torch import nn
 
 from sb3_hindsight.common import hindsight
-from sb3_hindsight.common.base import HindsightAlgorithm
-from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor
+from sb3_hindsight.common.base import (
+    HindsightAlgorithm,
+    check_discount,
+    check_pursued_goal_weight,
+    relative_goal_network,
+)
 from sb3_hindsight.common.episode_buffer import HindsightData
 from sb3_hindsight.common.policies import GoalConditionedPolicy
 
@@ -30,8 +32,7 @@ class _PolicyGradient(HindsightAlgorithm):
         gamma: float = 1.0,
         **kwargs: Any,
     ) -> None:
-        if not 0.0 < gamma <= 1.0:
-            raise ValueError(f"gamma must be a discount factor in (0, 1], got {gamma}.")
+        check_discount(gamma)
         self.baseline = baseline
         self.baseline_learning_rate = baseline_learning_rate
         super().__init__(
@@ -112,9 +113,7 @@ class HPG(_PolicyGradient):
         gamma: float = 0.9,
         **kwargs: Any,
     ) -> None:
-        if not (math.isfinite(pursued_goal_weight) and pursued_goal_weight >= 0):
-            raise ValueError(f"pursued_goal_weight must be a finite number >= 0, got {pursued_goal_weight}.")
-        self.pursued_goal_weight = float(pursued_goal_weight)
+        self.pursued_goal_weight = check_pursued_goal_weight(pursued_goal_weight)
         self.weighted = weighted
         self.per_decision = per_decision
         self.importance_weights = importance_weights
@@ -131,16 +130,7 @@ class HPG(_PolicyGradient):
         )
 
     def _default_policy_kwargs(self, policy_kwargs: dict[str, Any]) -> dict[str, Any]:
-        # the relative goal needs one of the package's extractors; the raw goal goes only where it is off
-        extractor = policy_kwargs.get("features_extractor_class")
-        relative_goal = policy_kwargs.get("relative_goal", extractor in (None, GoalMlpExtractor, GoalCnnExtractor))
-        return {
-            **super()._default_policy_kwargs(policy_kwargs),
-            "activation_fn": nn.ReLU,
-            "weight_init": "default",
-            "relative_goal": relative_goal,
-            "raw_goal": not relative_goal,
-        }
+        return {**super()._default_policy_kwargs(policy_kwargs), **relative_goal_network(policy_kwargs)}
 
     def _default_probability_floor(self) -> float:
         return 1e-12 if self.baseline else 0.0
