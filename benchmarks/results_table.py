@@ -264,6 +264,32 @@ def table(cells: dict[Cell, dict], batch_size: int = 2) -> str:
     return "\n".join(lines)
 
 
+#: rows beyond the thesis, at its budgets in episodes (at their own batch sizes): HPG's defaults and HPPO
+BEYOND = ["HPG defaults", "HPPO"]
+
+
+def beyond_cell(cells: dict[Cell, dict], env_id: str, label: str) -> tuple[int, dict] | None:
+    """:return: the batch size and cell of a :data:`BEYOND` label on an env, or ``None`` when it has no runs there."""
+    found = [(bs, cell) for (env, name, bs), cell in cells.items() if env == env_id and name == label]
+    if len(found) > 1:
+        raise ValueError(f"{env_id} {label}: runs at batch sizes {sorted(bs for bs, _ in found)}, one expected")
+    return found[0] if found else None
+
+
+def beyond_table(cells: dict[Cell, dict]) -> str:
+    """The :data:`BEYOND` rows of every thesis env, beside DQN + HER at the same episodes."""
+    lines = list(HEADER)
+    for env_id in THESIS:
+        for label in BEYOND:
+            found = beyond_cell(cells, env_id, label)
+            if found is not None:
+                lines.append(_row(env_id, f"{label} (batch size {found[0]})", found[1], None, THESIS_SEEDS))
+        dqn = cells.get((env_id, "DQN+HER", 2))
+        if dqn is not None:
+            lines.append(_row(env_id, "DQN+HER", dqn, None, THESIS_SEEDS))
+    return "\n".join(lines)
+
+
 def large_table(entries: list[dict]) -> str:
     """
     FetchPush and Ms. Pac-man: one row per budget we ran, beside the thesis's full-protocol numbers.
@@ -332,6 +358,8 @@ def rst_table(cells: dict[Cell, dict], entries: list[dict]) -> str:
     out: list[str] = []
     sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2), footnotes(cells, 2))]
     sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16), footnotes(cells, 16)))
+    beyond_title = "Beyond the thesis, at its budgets in episodes"
+    sections.append((beyond_title, beyond_table(cells), []))
     large_title = "FetchPush and Ms. Pac-man on CPU (reduced budgets, or fewer runs) beside the thesis's"
     sections.append((large_title, large_table(entries), []))
     columns = ["environment", "algorithm", "ours (mean ± std)", "runs", "thesis (mean ± std)", "difference", "settings"]
@@ -364,7 +392,8 @@ ENV_NAMES = {
 
 def readme_table(cells: dict[Cell, dict]) -> str:
     """Compact batch-size-2 table for README.md: ours (runs) over the thesis's number, per cell."""
-    lines = ["| env | " + " | ".join(LABELS) + " | DQN+HER (SB3) | optimum |", "|---" * (len(LABELS) + 3) + "|"]
+    columns = [*LABELS, *BEYOND, "DQN+HER (SB3)", "optimum"]
+    lines = ["| env | " + " | ".join(columns) + " |", "|---" * (len(columns) + 1) + "|"]
     shown = []
     for env_id, name in ENV_NAMES.items():
         row = [name]
@@ -375,6 +404,9 @@ def readme_table(cells: dict[Cell, dict]) -> str:
             ours, thesis, mark = cells.get(key), THESIS[env_id][label][0], ("†" if floored else "") + marks(cells, key)
             shown.append(key)
             row.append(f"{ours['mean']:.2f}{mark} ({len(ours['runs'])}) / {thesis:.2f}" if ours else f"— / {thesis:.2f}")
+        for label in BEYOND:
+            found = beyond_cell(cells, env_id, label)
+            row.append(f"{found[1]['mean']:.2f} ({len(found[1]['runs'])})" if found else "—")
         dqn = cells.get((env_id, "DQN+HER", 2))
         row.append(f"{dqn['mean']:.2f} ({len(dqn['runs'])})" if dqn else f"{DQN_HER_KNOWN[env_id]:.2f} (issue 7)")
         row.append(f"{OPTIMUM[env_id]:.2f}")
@@ -385,6 +417,11 @@ def readme_table(cells: dict[Cell, dict]) -> str:
         " RESULTS.md, beside the rows without it)."
     )
     lines += [line for note in footnotes(cells, 2, shown) for line in ("", note)]
+    lines.append("")
+    lines.append(
+        f"{' and '.join(BEYOND)}: beyond the thesis, at their own batch sizes and the thesis's budgets in episodes (the same"
+        " episodes as every other column); RESULTS.md lists them with their settings."
+    )
     return "\n".join(lines)
 
 
@@ -406,6 +443,7 @@ def main() -> None:
     out.write_text(
         f"{text}\n## Average performance, batch size 2\n\n{table(cells, 2)}\n{notes[2]}"
         f"\n## Average performance, batch size 16 (HPG/GCPG family)\n\n{table(cells, 16)}\n{notes[16]}"
+        f"\n## Beyond the thesis, at its budgets in episodes\n\n{beyond_table(cells)}\n"
         f"\n## FetchPush and Ms. Pac-man (CPU: reduced budgets, or the full budget with fewer runs; the thesis's are full)\n\n"
         f"{large_table(entries)}\n"
     )
