@@ -479,13 +479,16 @@ def vtrace_targets(
     :param gae_lambda: lambda in [0, 1].
     :return: ``[E, G, T]`` targets of ``V(s_t, g, t)`` (zero where not alive); they carry no gradient.
     """
-    truncated = th.exp(step_log_ratios.detach().clamp(max=0.0)) * alive
-    deltas = deltas.detach()
-    corrections = th.zeros_like(deltas)
-    following = th.zeros_like(deltas[..., 0])  # v_{t+1} - V_{t+1}: 0 once the relabelled episode is over
-    for t in reversed(range(deltas.shape[-1])):
-        following = truncated[..., t] * (deltas[..., t] + gamma * gae_lambda * following)
-        corrections[..., t] = following
+    log_truncated = step_log_ratios.detach().clamp(max=0.0)
+    before = th.cumsum(log_truncated, dim=-1) - log_truncated  # sum_{j < t} log rho_j
+    steps = th.arange(deltas.shape[-1], device=deltas.device)
+    lags = steps[None, :] - steps[:, None]  # [t, t'] = t' - t
+    later = lags >= 0
+    # [..., t, t']: log of prod_{t <= j < t'} rho_j (<= 0 where t' >= t, so exp never overflows)
+    log_traces = (before.unsqueeze(-2) - before.unsqueeze(-1)).masked_fill(~later, float("-inf"))
+    discounts = th.where(later, (gamma * gae_lambda) ** lags.clamp(min=0).to(deltas.dtype), 0.0)
+    weighted_deltas = th.exp(log_truncated) * deltas.detach()  # zero once the relabelled episode is over
+    corrections = ((th.exp(log_traces) * discounts) * weighted_deltas.unsqueeze(-2)).sum(-1)
     return (values[..., :-1].detach() + corrections) * alive
 
 

@@ -175,18 +175,16 @@ class HPPO(HindsightAlgorithm):
 
     # ----------------------------------------------------------------- pieces
     def _select_goals(self, batch: EpisodeBatch, goals: np.ndarray) -> np.ndarray:
-        rows = [goal.tobytes().hex() for goal in goals.reshape(len(goals), -1)]
+        probabilities = None
         if self.goal_selection == "rare":
+            rows = [goal.tobytes().hex() for goal in goals.reshape(len(goals), -1)]
             for row in rows:
                 self._goal_counts[row] = self._goal_counts.get(row, 0) + 1
-        if self.n_batch_goals is None or len(goals) <= self.n_batch_goals:
-            return goals
-        if self.goal_selection == "rare":
             # the fewer the batches a goal was achieved in so far, the likelier it is relabelled with
             preference = 1.0 / np.array([self._goal_counts[row] for row in rows], dtype=np.float64)
             probabilities = preference / preference.sum()
-        else:
-            probabilities = None
+        if self.n_batch_goals is None or len(goals) <= self.n_batch_goals:
+            return goals
         chosen = self._goal_rng.choice(len(goals), size=self.n_batch_goals, replace=False, p=probabilities)
         return goals[np.sort(chosen)]
 
