@@ -186,10 +186,11 @@ def test_learns_sb3_bit_flipping_8():
 def test_target_kl_stops_the_epochs():
     model = HPPO("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL, n_epochs=50, target_kl=1e-4)
     model.learn(400)
-    assert model.logger.name_to_value["train/n_epochs"] < 50 or model._n_updates > 0
     data = batch_of(model)
     stats = model._update(data)
     assert stats["n_epochs"] < 50
+    model.target_kl = None
+    assert model._update(data)["n_epochs"] == 50
 
 
 def test_logs_trust_region_statistics(tmp_path):
@@ -256,7 +257,8 @@ def test_value_replay_targets_of_an_unchanged_policy_are_the_batch_own():
     th.testing.assert_close(behaviour, rollout["old_log_probs"][:, n_goals])
     with th.no_grad():
         log_probs = model.policy.goal_log_probs(data.states, rollout["goals"], data.actions, data.action_mask)
-        _, _, targets = model._deltas_and_targets(data, log_probs, behaviour)
+        values = model.policy.critic_values(data.observations, rollout["goals"])[..., 0]
+        _, targets = model._deltas_and_targets(data, values, log_probs, behaviour)
     th.testing.assert_close(targets, rollout["targets"])
     assert "replay_value_loss" in model._update(batch_of(model))
 

@@ -203,25 +203,23 @@ class HPPO(HindsightAlgorithm):
         return data.goals_per_episode(), rewards, alive, bootstrap
 
     def _deltas_and_targets(
-        self, data: HindsightData, log_probs: th.Tensor, behaviour_log_probs: th.Tensor
-    ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        self, data: HindsightData, values: th.Tensor, log_probs: th.Tensor, behaviour_log_probs: th.Tensor
+    ) -> tuple[th.Tensor, th.Tensor | None]:
         """
-        The values, TD errors and V-trace targets of a batch's goal columns under the current value.
+        The TD errors and V-trace targets of a batch's goal columns.
 
         :param data: the batch.
+        :param values: ``[E, G + 1, T + 1]`` state values (no gradient flows from them).
         :param log_probs: ``[E, G + 1, T]`` ``log pi(a_t | s_t, g)`` of the policy whose values are wanted.
         :param behaviour_log_probs: ``[E, T]`` ``log mu(a_t | s_t, g_i)`` of the policy that collected the batch.
-        :return: values ``[E, G + 1, T + 1]``, TD errors and targets ``[E, G + 1, T]`` (no gradient).
+        :return: TD errors and targets ``[E, G + 1, T]`` (no gradient; no targets without a baseline).
         """
-        goals, rewards, alive, bootstrap = self.goal_columns(data)
-        if self.baseline:
-            values = self.policy.critic_values(data.observations, goals)[..., 0]
-        else:
-            values = rewards.new_zeros((*rewards.shape[:-1], rewards.shape[-1] + 1))
+        _, rewards, alive, bootstrap = self.goal_columns(data)
         deltas = hindsight.td_advantages(rewards, values, alive, bootstrap, self.gamma)
+        if not self.baseline:
+            return deltas, None
         step_log_ratios = log_probs - behaviour_log_probs.unsqueeze(1)
-        targets = hindsight.vtrace_targets(values, deltas, step_log_ratios, alive, self.gamma, self.gae_lambda)
-        return values, deltas, targets
+        return deltas, hindsight.vtrace_targets(values, deltas, step_log_ratios, alive, self.gamma, self.gae_lambda)
 
     def rollout_tensors(self, data: HindsightData) -> dict[str, th.Tensor]:
         """
@@ -229,8 +227,8 @@ class HPPO(HindsightAlgorithm):
         goals ``[E, G + 1, D]`` and the values ``[E, G + 1, T + 1]`` (column ``G`` is each episode's pursued goal).
 
         :param data: the relabelled batch.
-        :return: ``goals``, ``alive``, ``old_log_probs``, ``weights``, ``advantages``, ``targets`` (those of a zero
-            value without a baseline) and ``values``.
+        :return: ``goals``, ``alive``, ``old_log_probs``, ``weights``, ``advantages``, ``values`` (0 without a
+            baseline) and, with a baseline, ``targets``.
         """
         n_goals = data.goals.shape[0]
         goals, _, alive, _ = self.goal_columns(data)
@@ -242,20 +240,26 @@ class HPPO(HindsightAlgorithm):
             )
             pursued_weights = self.pursued_goal_weight * max(n_goals, 1) * alive[:, n_goals:].to(hindsight_weights.dtype)
             weights = th.cat([hindsight_weights, pursued_weights], dim=1)
-            values, deltas, targets = self._deltas_and_targets(data, old_log_probs, behaviour)
+            if self.baseline:
+                values = self.policy.critic_values(data.observations, goals)[..., 0]
+            else:
+                values = old_log_probs.new_zeros((*alive.shape[:-1], alive.shape[-1] + 1))
+            deltas, targets = self._deltas_and_targets(data, values, old_log_probs, behaviour)
             gae_lambda = self.gae_lambda if self.baseline else 1.0
             advantages = hindsight.hindsight_gae(weights, deltas, alive, self.gamma, gae_lambda)
         if self.normalize_advantage and bool(alive.any()):
             advantages = advantages / advantages[alive].square().mean().sqrt().clamp_min(1e-8)
-        return {
+        rollout = {
             "goals": goals,
             "alive": alive,
             "old_log_probs": old_log_probs,
             "weights": weights,
             "advantages": advantages,
-            "targets": targets,
             "values": values,
         }
+        if targets is not None:
+            rollout["targets"] = targets
+        return rollout
 
     def _replay_value_steps(self) -> list[float]:
         """
@@ -268,9 +272,10 @@ class HPPO(HindsightAlgorithm):
             goals, _, alive, _ = self.goal_columns(data)
             with th.no_grad():
                 log_probs = self.policy.goal_log_probs(data.states, goals, data.actions, data.action_mask)
-                _, _, targets = self._deltas_and_targets(data, log_probs, behaviour)
-            values = self.policy.critic_values(data.observations, goals)[..., :-1, 0]
-            loss = hindsight.critic_regression_loss(values, targets, alive)
+            values = self.policy.critic_values(data.observations, goals)[..., 0]  # one forward: targets and loss
+            _, targets = self._deltas_and_targets(data, values, log_probs, behaviour)
+            assert targets is not None, "value_replay needs a baseline"
+            loss = hindsight.critic_regression_loss(values[..., :-1], targets, alive)
             losses.append(self._step(loss, self.policy.critic_optimizer, "value loss", self.max_grad_norm))
         return losses
 
@@ -319,7 +324,7 @@ class HPPO(HindsightAlgorithm):
                 if self.normalize_advantage:
                     scale = 1.0 / max(n_actions, 1)
                 else:
-                    scale = n_episodes * n_columns / (len(rows) * n_episodes)  # the whole batch's sum, over E
+                    scale = n_columns / len(rows)  # estimates the whole batch's sum over the E episodes, divided by E
                 loss = hindsight.clipped_surrogate_loss(
                     log_probs, old_log_probs, rollout["advantages"][episodes, columns], mask, clip_range, scale
                 )
