@@ -67,12 +67,13 @@ import torch as th
 import yaml
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
+from sb3_hindsight.common.metadata import run_metadata
 from sb3_hindsight.envs.core import goal_success
 from sb3_hindsight.evaluation import GreedyEvalCallback, eval_seed
 from sb3_hindsight.experiments.config import setting_hash
-from sb3_hindsight.experiments.metadata import run_metadata
 from sb3_hindsight.experiments.report import count_noun
-from sb3_hindsight.experiments.runner import is_finished, print_dry_run
+from sb3_hindsight.experiments.scheduling import print_dry_run
+from sb3_hindsight.experiments.storage import is_finished
 
 #: Algorithm folder name and report label.
 ALGO = "dqn_her"

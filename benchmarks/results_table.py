@@ -2,7 +2,9 @@
 
 Reads the ``report/results.json`` that ``sb3-hindsight report`` writes in each folder under
 ``benchmarks/results/definitive/`` (and ``benchmarks/results/dqn_her/`` for the DQN + HER reference row), so run
-the reports first (``benchmarks/reproduce.sh`` ends with them). Usage: ``python benchmarks/results_table.py``.
+the reports first (``sb3-hindsight reproduce benchmarks/cells.yml`` ends with them). Usage:
+``python benchmarks/results_table.py``. It also draws ``benchmarks/results/figures/``: per env, the summary table's
+columns against training episodes, DQN + HER on the same axes.
 """
 
 from __future__ import annotations
@@ -10,6 +12,8 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
+
+import numpy as np
 
 RESULTS = Path(__file__).parent / "results"
 THESIS_SEEDS = 20
@@ -97,7 +101,8 @@ OPTIMUM = {
     "sb3_hindsight/EmptyRoom-v0": 21.917,
     "sb3_hindsight/FourRooms-v0": 18.841,
 }
-# SB3 DQN + HER under the same protocol on a 2-core CPU: issue 7's figures, shown beside our own runs.
+# SB3 DQN + HER under the same protocol on a 2-core CPU, as first measured with settings we do not know, shown beside
+# our own runs of benchmarks/dqn_her.py.
 DQN_HER_KNOWN = {
     "sb3_hindsight/BitFlipping8-v0": 4.88,
     "sb3_hindsight/BitFlipping16-v0": 8.89,
@@ -260,7 +265,9 @@ def table(cells: dict[Cell, dict], batch_size: int = 2) -> str:
             lines.append(_row(env_id, label, ours, thesis_cells.get(base_label(label)), THESIS_SEEDS, marks(cells, key)))
         lines.append(f"| {env_id} | optimum | {OPTIMUM[env_id]:.2f} | | | | | |")
         if batch_size == 2:
-            lines.append(f"| {env_id} | DQN+HER (issue 7's figure) | {DQN_HER_KNOWN[env_id]:.2f} | 2-3 | | | | |")
+            lines.append(
+                f"| {env_id} | DQN+HER (first measurement, settings unknown) | {DQN_HER_KNOWN[env_id]:.2f} | 2-3 | | | | |"
+            )
     return "\n".join(lines)
 
 
@@ -353,9 +360,27 @@ def _hyper(entry: dict) -> str:
     return ", ".join(parts)
 
 
-def rst_table(cells: dict[Cell, dict], entries: list[dict]) -> str:
-    """The same cells as Sphinx list-tables, with the learning curves of every report, for docs/guide/results.rst."""
-    out: list[str] = []
+def _list_table(title: str, columns: list[str], rows: list[list[str]]) -> list[str]:
+    out = [f".. list-table:: {title}", "   :header-rows: 1", ""]
+    for row in [columns, *rows]:
+        out += [f"   {'* -' if i == 0 else '  -'} {cell.strip()}".rstrip() for i, cell in enumerate(row[: len(columns)])]
+    return out + [""]
+
+
+def _figure(png: Path, caption: str) -> list[str]:
+    relative = Path("..", "..", "benchmarks", "results", png.relative_to(RESULTS))
+    return [f".. figure:: {relative.as_posix()}", "   :width: 80%", "", f"   {caption}", ""]
+
+
+def rst_table(cells: dict[Cell, dict], entries: list[dict], figures: list[Path]) -> str:
+    """
+    For docs/guide/results.rst: README's summary and the figures of :func:`draw_figures`, then every cell as Sphinx
+    list-tables, then the learning curves of every report.
+    """
+    columns, rows, notes = summary(cells)
+    out = _list_table("Average performance at batch size 2, ours (runs) / the thesis's", columns, rows)
+    out += [line for note in notes for line in (note, "")]
+    out += [line for png in figures for line in _figure(png, f"``{png.relative_to(RESULTS).as_posix()}``")]
     sections = [("Our average performance (batch size 2) beside the thesis's", table(cells, 2), footnotes(cells, 2))]
     sections.append(("Our average performance (batch size 16) beside the thesis's", table(cells, 16), footnotes(cells, 16)))
     beyond_title = "Beyond the thesis, at its budgets in episodes"
@@ -363,21 +388,12 @@ def rst_table(cells: dict[Cell, dict], entries: list[dict]) -> str:
     large_title = "FetchPush and Ms. Pac-man on CPU (reduced budgets, or fewer runs) beside the thesis's"
     sections.append((large_title, large_table(entries), []))
     columns = ["environment", "algorithm", "ours (mean ± std)", "runs", "thesis (mean ± std)", "difference", "settings"]
-    for title, markdown, notes in sections:
-        out += [f".. list-table:: {title}", "   :header-rows: 1", ""]
-        out += [("   * - " if i == 0 else "     - ") + column for i, column in enumerate(columns)]
-        for line in markdown.splitlines()[2:]:
-            row = line.strip("|").split("|")
-            for i, cell in enumerate(row[: len(columns)]):
-                out.append(f"   {'* -' if i == 0 else '  -'} {cell.strip()}".rstrip())
-        out.append("")
-        out += [line for note in notes for line in (note, "")]
+    for title, markdown, section_notes in sections:
+        out += _list_table(title, columns, [line.strip("|").split("|") for line in markdown.splitlines()[2:]])
+        out += [line for note in section_notes for line in (note, "")]
     for png in sorted(RESULTS.glob("**/report/learning_curves_*.png")):
-        if "search" in png.parts:
-            continue
-        relative = Path("..", "..", "benchmarks", "results", png.relative_to(RESULTS))
-        caption = f"   ``{png.relative_to(RESULTS).as_posix()}``"
-        out += [f".. figure:: {relative.as_posix()}", "   :width: 80%", "", caption, ""]
+        if "search" not in png.parts:
+            out += _figure(png, f"``{png.relative_to(RESULTS).as_posix()}``")
     return "\n".join(out) + "\n"
 
 
@@ -390,11 +406,15 @@ ENV_NAMES = {
 }
 
 
-def readme_table(cells: dict[Cell, dict]) -> str:
-    """Compact batch-size-2 table for README.md: ours (runs) over the thesis's number, per cell."""
-    columns = [*LABELS, *BEYOND, "DQN+HER (SB3)", "optimum"]
-    lines = ["| env | " + " | ".join(columns) + " |", "|---" * (len(columns) + 1) + "|"]
-    shown = []
+def summary(cells: dict[Cell, dict]) -> tuple[list[str], list[list[str]], list[str]]:
+    """
+    The summary of README.md and of the docs' Results page: per env, ours (runs) over the thesis's number at batch
+    size 2, the rows beyond the thesis, DQN + HER and the optimum.
+
+    :return: ``(columns, rows, notes)``
+    """
+    columns = ["env", *LABELS, *BEYOND, "DQN+HER (SB3)", "optimum"]
+    rows, shown = [], []
     for env_id, name in ENV_NAMES.items():
         row = [name]
         for label in LABELS:
@@ -408,21 +428,79 @@ def readme_table(cells: dict[Cell, dict]) -> str:
             found = beyond_cell(cells, env_id, label)
             row.append(f"{found[1]['mean']:.2f} ({len(found[1]['runs'])})" if found else "—")
         dqn = cells.get((env_id, "DQN+HER", 2))
-        row.append(f"{dqn['mean']:.2f} ({len(dqn['runs'])})" if dqn else f"{DQN_HER_KNOWN[env_id]:.2f} (issue 7)")
+        row.append(f"{dqn['mean']:.2f} ({len(dqn['runs'])})" if dqn else f"{DQN_HER_KNOWN[env_id]:.2f} (first measurement)")
         row.append(f"{OPTIMUM[env_id]:.2f}")
-        lines.append("| " + " | ".join(row) + " |")
-    lines.append("")
-    lines.append(
+        rows.append(row)
+    notes = [
         "† with the original HPG code's probability floor, `policy_kwargs=dict(probability_floor=1e-12)` (rows `*-floor` in"
-        " RESULTS.md, beside the rows without it)."
-    )
-    lines += [line for note in footnotes(cells, 2, shown) for line in ("", note)]
-    lines.append("")
-    lines.append(
+        " RESULTS.md, beside the rows without it).",
+        *footnotes(cells, 2, shown),
         f"{' and '.join(BEYOND)}: beyond the thesis, at their own batch sizes and the thesis's budgets in episodes (the same"
-        " episodes as every other column); RESULTS.md lists them with their settings."
-    )
-    return "\n".join(lines)
+        " episodes as every other column); RESULTS.md lists them with their settings.",
+    ]
+    return columns, rows, notes
+
+
+def readme_table(cells: dict[Cell, dict]) -> str:
+    """:func:`summary` as markdown, for README.md."""
+    columns, rows, notes = summary(cells)
+    lines = ["| " + " | ".join(columns) + " |", "|---" * len(columns) + "|", *("| " + " | ".join(row) + " |" for row in rows)]
+    return "\n".join(lines + [line for note in notes for line in ("", note)])
+
+
+#: the summary's columns drawn in the figures: the best thesis estimator of each env, then these
+FIGURE_COLUMNS = [*BEYOND, "DQN+HER"]
+
+
+def figure_settings(cells: dict[Cell, dict], env_id: str) -> list[dict]:
+    """:return: the cells drawn for an env: its best batch-size-2 thesis estimator (by mean), then FIGURE_COLUMNS"""
+    ours = [cells[key] for key in cells if key[0] == env_id and key[2] == 2 and base_label(key[1]) in LABELS]
+    chosen = [max(ours, key=lambda cell: cell["mean"])] if ours else []
+    for label in FIGURE_COLUMNS:
+        found = beyond_cell(cells, env_id, label) if label in BEYOND else (2, cells.get((env_id, label, 2)))
+        if found is not None and found[1] is not None:
+            chosen.append(found[1])
+    return chosen
+
+
+def draw_figures(cells: dict[Cell, dict], out: Path) -> list[Path]:
+    """
+    Per env, the greedy return of :func:`figure_settings` against training episodes (batches times batch size), the
+    mean over runs with its 95% bootstrap band, and the optimum.
+
+    :return: the PNGs written
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from sb3_hindsight.experiments.report import bootstrap_band, load_runs
+
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for env_id, name in ENV_NAMES.items():
+        fig = Figure(figsize=(7.0, 4.5), dpi=110)
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+        for index, cell in enumerate(figure_settings(cells, env_id)):
+            runs = [run for entry in cell["runs"] for run in load_runs(RESULTS.parent.parent / entry["path"])]
+            n = min(len(run.curve) for run in runs)
+            episodes = runs[0].batches[:n] * int(cell["batch_size"])
+            mean, low, high = bootstrap_band(np.stack([run.curve[:n] for run in runs]), n_resamples=999)
+            ax.plot(
+                episodes, mean, color=f"C{index}", label=f"{cell['label']} (batch size {cell['batch_size']}, {len(runs)} runs)"
+            )
+            ax.fill_between(episodes, low, high, color=f"C{index}", alpha=0.25, linewidth=0)
+        ax.axhline(OPTIMUM[env_id], color="0.4", linestyle="--", linewidth=1, label="optimum")
+        ax.set_xlabel("training episodes")
+        ax.set_ylabel("average return (greedy evaluation)")
+        ax.set_title(f"{name}: the best thesis estimator, the rows beyond the thesis, DQN + HER")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right", fontsize="small")
+        fig.tight_layout()
+        path = out / f"{name.replace(' ', '_')}.png"
+        fig.savefig(path)
+        written.append(path)
+    return written
 
 
 def update_readme(cells: dict[Cell, dict], readme: Path) -> None:
@@ -448,7 +526,7 @@ def main() -> None:
         f"{large_table(entries)}\n"
     )
     docs = Path(__file__).parent.parent / "docs" / "guide" / "results_ours.rst"
-    docs.write_text(rst_table(cells, entries))
+    docs.write_text(rst_table(cells, entries, draw_figures(cells, RESULTS / "figures")))
     readme = Path(__file__).parent.parent / "README.md"
     update_readme(cells, readme)
     print(f"wrote {out}, {docs} and the table of {readme.name}")

@@ -37,10 +37,10 @@ from stable_baselines3.common.env_util import make_vec_env
 
 import sb3_hindsight
 from sb3_hindsight.common.episode_buffer import HindsightData
+from sb3_hindsight.common.metadata import machine as run_machine
+from sb3_hindsight.common.metadata import package_versions
 from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.evaluation import evaluate_greedy
-from sb3_hindsight.experiments.metadata import machine as run_machine
-from sb3_hindsight.experiments.metadata import package_versions
 
 NET = {"net_arch": [256, 256]}
 #: our algorithms' network: the thesis's, whatever a class's defaults (HPG's add the relative goal and ReLU units)

@@ -28,6 +28,9 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnv
 
+from sb3_hindsight.common.files import write_atomic
+from sb3_hindsight.common.metadata import run_metadata
+
 __all__ = [
     "BatchProgressBarCallback",
     "GreedyEvalCallback",
@@ -115,19 +118,6 @@ def success_by_goal_group(model: BaseAlgorithm, env_id: str, n_episodes: int = 2
     }
 
 
-def _atomic_savez(path: Path, **arrays: Any) -> None:
-    """
-    :param path: destination (written to a temporary file in the same folder, then renamed over ``path``)
-    :param arrays: arrays for :func:`numpy.savez_compressed` (SB3's ``evaluations.npz`` layout; ``np.load`` reads it
-        as it reads SB3's uncompressed files, at about a fourteenth of the size)
-    """
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, **arrays)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_bytes(buffer.getvalue())
-    os.replace(tmp, path)
-
-
 def load_evaluations(path: str | os.PathLike) -> dict[str, Any]:
     """
     :param path: an ``evaluations.npz`` file (or the folder that holds it)
@@ -159,7 +149,7 @@ class GreedyEvalCallback(BaseCallback):
     :param seed: run seed for the evaluation env built from an env id (default: the model's seed)
     :param env_kwargs: keyword arguments for the evaluation env built from an env id
     :param metadata: JSON-serialisable provenance stored as ``metadata`` in ``evaluations.npz`` (default: seed,
-        package versions and git revision from :func:`sb3_hindsight.experiments.metadata.run_metadata`)
+        package versions and git revision from :func:`sb3_hindsight.common.metadata.run_metadata`)
     :param deterministic: greedy actions (argmax)
     :param verbose: 1 prints one line per evaluation
     """
@@ -208,8 +198,6 @@ class GreedyEvalCallback(BaseCallback):
                 self.eval_env, n_envs=self.n_eval_episodes, seed=eval_seed(seed), env_kwargs=self.env_kwargs
             )
         if not self.metadata:
-            from sb3_hindsight.experiments.metadata import run_metadata
-
             self.metadata = run_metadata(seed=self.seed if self.seed is not None else self.model.seed)
         if self.log_path is not None:
             self.log_path.mkdir(parents=True, exist_ok=True)
@@ -270,12 +258,14 @@ class GreedyEvalCallback(BaseCallback):
 
     def save(self, path: str | os.PathLike) -> None:
         """
-        Write the evaluations so far atomically, in SB3's ``EvalCallback`` format plus ``batches`` and ``metadata``.
+        Write the evaluations so far atomically, in SB3's ``EvalCallback`` format plus ``batches`` and ``metadata``,
+        compressed (``np.load`` reads it as it reads SB3's uncompressed files, at about a fourteenth of the size).
 
         :param path: the ``.npz`` file
         """
-        _atomic_savez(
-            Path(path),
+        buffer = io.BytesIO()
+        np.savez_compressed(
+            buffer,
             timesteps=np.asarray(self.evaluations_timesteps, dtype=np.int64),
             results=np.asarray(self.evaluations_results, dtype=np.float64).reshape(-1, self.n_eval_episodes),
             ep_lengths=np.asarray(self.evaluations_length, dtype=np.int64).reshape(-1, self.n_eval_episodes),
@@ -283,6 +273,7 @@ class GreedyEvalCallback(BaseCallback):
             batches=np.asarray(self.evaluations_batches, dtype=np.int64),
             metadata=np.asarray(json.dumps(self.metadata, sort_keys=True, default=str)),
         )
+        write_atomic(Path(path), buffer.getvalue())
 
     def get_state(self) -> dict[str, Any]:
         """

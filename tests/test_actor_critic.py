@@ -3,7 +3,6 @@
 import copy
 import itertools
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +10,13 @@ import torch as th
 
 from sb3_hindsight import ALGOS, HAC, HAHC
 from sb3_hindsight.common import hindsight
+from sb3_hindsight.common.actor_critic import (
+    CriticBatch,
+    ExpectedSarsaCritic,
+    HindsightMonteCarloCritic,
+    MonteCarloCritic,
+    TDCritic,
+)
 from sb3_hindsight.envs import make_goal_vec_env
 from tests import reference
 from tests.scripts import load_benchmark_script
@@ -184,6 +190,85 @@ def test_hindsight_value_targets_finite_for_extreme_ratios(scale):
     targets = hindsight.hindsight_value_targets(log_probs, th.zeros(3, 4), mask, rewards * mask.unsqueeze(1), True, False)
     assert not th.isnan(targets).any() and th.isfinite(targets[0]).all()
     assert float(targets[1, 0, 0]) == pytest.approx(4.0) and float(targets[2, 0, 0]) == pytest.approx(2.0)
+
+
+def test_taken_action_values_picks_each_taken_action():
+    rng = np.random.default_rng(0)
+    values, actions = rng.normal(size=(4, 3, 5, 2)), rng.integers(2, size=(4, 5))
+    expected = np.take_along_axis(values, actions[:, None, :, None].repeat(3, 1), -1)[..., 0]
+    np.testing.assert_array_equal(hindsight.taken_action_values(t(values), t(actions)).numpy(), expected)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# the critic kinds: targets, predictions and loss against the loop references
+# --------------------------------------------------------------------------------------------------------------
+CRITICS = [
+    MonteCarloCritic(),
+    TDCritic(),
+    HindsightMonteCarloCritic(),
+    HindsightMonteCarloCritic(correct_first_action=True),
+    HindsightMonteCarloCritic(weighted=False),
+    ExpectedSarsaCritic(),
+]
+CRITIC_IDS = ["mc", "td", "hindsight-mc", "hindsight-mc-first", "hindsight-mc-ordinary", "expected-sarsa"]
+
+
+def reference_critic(critic, lengths, log_probs, original, rewards, alive, values, q_values, probs, actions, bootstrap):
+    """The loop references' predictions and targets of ``critic``."""
+    if isinstance(critic, ExpectedSarsaCritic):
+        predictions = np.take_along_axis(q_values[:, :, :-1], actions[:, None, :, None].repeat(rewards.shape[1], 1), -1)
+        return predictions[..., 0], reference.expected_sarsa_targets(lengths, rewards, alive, q_values, probs, bootstrap)
+    if isinstance(critic, MonteCarloCritic):
+        targets = np.stack([reference.gcpg_terms(lengths, rewards[:, g]) for g in range(rewards.shape[1])], axis=1)
+    elif isinstance(critic, TDCritic):
+        targets = reference.td_value_targets(lengths, rewards, alive, values, bootstrap)
+    else:
+        targets = reference.hindsight_value_targets(
+            log_probs, original, lengths, rewards, critic.correct_first_action, critic.weighted, values, bootstrap
+        )
+    return values[..., :-1], targets * alive
+
+
+@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("critic", CRITICS, ids=CRITIC_IDS)
+def test_critic_kinds_match_references(seed, critic):
+    lengths, mask, log_probs, original, rewards, alive, values, q_values, probs = random_batch(seed)
+    if not critic.fits_hindsight_goals:  # the original goals: every real action is alive, no episode is cut short
+        alive = np.repeat(mask[:, None], alive.shape[1], axis=1)
+    actions = np.random.default_rng(seed).integers(q_values.shape[-1], size=mask.shape)
+    critic_out = t(q_values if critic.output == "q" else values[..., None]).requires_grad_()
+    for bootstrap in [None, random_bootstrap(seed, lengths, alive)] if critic.fits_hindsight_goals else [None]:
+        assert bootstrap is None or bootstrap.any()
+        batch = CriticBatch(
+            rewards=t(rewards),
+            alive=t(alive),
+            bootstrap=optional(bootstrap),
+            log_probs=t(log_probs),
+            original_log_probs=t(original),
+            probs=t(probs),
+            actions=t(actions),
+            action_mask=t(mask),
+        )
+        loss, predictions, targets = critic.loss(critic_out, batch)
+        expected_predictions, expected_targets = reference_critic(
+            critic, lengths, log_probs, original, rewards, alive, values, q_values, probs, actions, bootstrap
+        )
+        np.testing.assert_allclose(targets.numpy(), expected_targets, rtol=1e-9, atol=1e-12)
+        np.testing.assert_array_equal(predictions.detach().numpy(), expected_predictions)
+        expected_loss = reference.masked_mse(expected_predictions, expected_targets, alive)
+        assert float(loss.detach()) == pytest.approx(expected_loss, rel=1e-9)
+        assert not targets.requires_grad  # the regression never moves its own targets
+    expected_values = (probs * q_values).sum(-1) if critic.output == "q" else values
+    np.testing.assert_allclose(critic.state_values(critic_out.detach(), t(probs)).numpy(), expected_values, rtol=1e-12)
+
+
+def test_critic_classes_by_name():
+    assert HAC.critic_classes == {"mc": MonteCarloCritic, "td": TDCritic}
+    assert HAHC.critic_classes == {"mc": HindsightMonteCarloCritic, "expected_sarsa": ExpectedSarsaCritic}
+    model = make(HAHC, {"critic": "mc", "correct_first_action": True, "weighted_critic_targets": False})
+    critic = model.critic_estimator
+    assert isinstance(critic, HindsightMonteCarloCritic) and critic.correct_first_action and not critic.weighted
+    assert critic.unbounded is not None and HindsightMonteCarloCritic().unbounded is None
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -524,6 +609,8 @@ def test_save_load_round_trip_with_critic_optimizer(algo, kwargs, tmp_path):
     assert loaded.critic == model.critic and loaded.critic_steps == model.critic_steps
     assert loaded.policy.critic_kind == model.policy.critic_kind
     assert getattr(loaded, "correct_first_action", None) == getattr(model, "correct_first_action", None)
+    assert type(loaded.critic_estimator) is type(model.critic_estimator)
+    assert vars(loaded.critic_estimator) == vars(model.critic_estimator)
     saved, restored = model.policy.critic_optimizer.state_dict(), loaded.policy.critic_optimizer.state_dict()
     assert restored["param_groups"][0]["lr"] == 3e-3 and restored["state"]
     for key, state in saved["state"].items():
@@ -552,7 +639,7 @@ def test_registry_and_bad_arguments():
 
 
 # --------------------------------------------------------------------------------------------------------------
-# benchmarks/eq310_as_printed.py: the experiment's estimator against a loop
+# benchmarks/studies/hahc_critic/eq310_as_printed.py: the experiment's estimator against a loop
 # --------------------------------------------------------------------------------------------------------------
 def _printed_eq310_reference(log_probs, original, lengths, rewards, alive):
     """target[g, u] = sum_i sum_{j>=u} r rho / sum_i sum_{j>=u} rho over the alive steps, shared by the episodes."""
@@ -576,10 +663,8 @@ def _printed_eq310_reference(log_probs, original, lengths, rewards, alive):
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_printed_eq310_targets_match_reference(seed, monkeypatch):
-    benchmarks = Path(__file__).parents[1] / "benchmarks"
-    monkeypatch.syspath_prepend(str(benchmarks))  # as when the script runs from there
-    module = load_benchmark_script("eq310_as_printed")
+def test_printed_eq310_targets_match_reference(seed):
+    module = load_benchmark_script("studies/hahc_critic/eq310_as_printed.py")
     lengths, mask, log_probs, original, rewards, alive, _, _, _ = random_batch(seed)
     rewards = np.abs(rewards) * alive
     got = module.printed_eq310_targets(t(log_probs), t(original), t(mask), t(rewards), t(alive)).numpy()

@@ -18,17 +18,13 @@ import numpy as np
 import pytest
 import torch as th
 
+from sb3_hindsight.common.files import temp_sibling
 from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.evaluation import load_evaluations
 from sb3_hindsight.experiments import checkpoint as checkpoint_module
 from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
-from sb3_hindsight.experiments.runner import (
-    checkpoint_path_for,
-    clean_stale_temporaries,
-    run_dir_for,
-    temp_sibling,
-    train_into,
-)
+from sb3_hindsight.experiments.storage import checkpoint_path_for, clean_stale_temporaries, run_dir_for
+from sb3_hindsight.experiments.training import train_into
 
 th.set_num_threads(1)
 SUBPROCESS_ENV = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "PYTHONUNBUFFERED": "1"}

@@ -30,7 +30,8 @@ from sb3_hindsight.experiments.config import (
     policy_kwargs_from_config,
     resolve_run_config,
 )
-from sb3_hindsight.experiments.runner import build_model, checkpoint_path_for, result_metadata, train_into
+from sb3_hindsight.experiments.storage import checkpoint_path_for
+from sb3_hindsight.experiments.training import build_model, result_metadata, train_into
 
 th.set_num_threads(1)
 
@@ -255,7 +256,7 @@ def test_zoo_entry_point(tmp_path):
 
 
 def test_git_revision_and_dirty_flag(tmp_path):
-    from sb3_hindsight.experiments.metadata import git_revision
+    from sb3_hindsight.common.metadata import git_revision
 
     if shutil.which("git") is None:
         pytest.skip("git is not installed")

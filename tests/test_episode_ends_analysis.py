@@ -1,4 +1,5 @@
-"""benchmarks/episode_ends.py: each variant is paired by seed with the thesis's rule at its own rates only."""
+"""benchmarks/studies/episode_ends/episode_ends.py: each variant is paired by seed with the thesis's rule at its own rates
+only."""
 
 from pathlib import Path
 
@@ -11,7 +12,7 @@ from tests.scripts import load_benchmark_script
 
 @pytest.fixture(scope="module")
 def script():
-    return load_benchmark_script("episode_ends")
+    return load_benchmark_script("studies/episode_ends/episode_ends.py")
 
 
 def _run(label: str, seed: int, score: float, critic_lr: float = 1e-5, **options: bool) -> Run:

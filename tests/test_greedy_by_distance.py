@@ -1,4 +1,5 @@
-"""benchmarks/greedy_by_distance.py: the probe's exact greedy returns and right-action shares on hand-made policies."""
+"""benchmarks/studies/greedy_by_distance/greedy_by_distance.py: the probe's exact greedy returns and right-action shares on
+hand-made policies."""
 
 import numpy as np
 import pytest
@@ -12,7 +13,7 @@ ENV_ID = "sb3_hindsight/BitFlipping8-v0"
 
 @pytest.fixture(scope="module")
 def script():
-    return load_benchmark_script("greedy_by_distance")
+    return load_benchmark_script("studies/greedy_by_distance/greedy_by_distance.py")
 
 
 class FixedPolicy:

@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 import torch as th
+from gymnasium import spaces
 from stable_baselines3.common.utils import obs_as_tensor
 
 from sb3_hindsight import HPG
 from sb3_hindsight.common.cnn import GoalMlpExtractor
-from sb3_hindsight.common.policies import GoalConditionedPolicy, NumpyMlpActor
+from sb3_hindsight.common.policies import GoalConditionedPolicy, NumpyMlpActor, numpy_actor_serves
 from sb3_hindsight.envs import make_goal_vec_env
 
 th.set_num_threads(1)
@@ -164,3 +165,33 @@ def test_probability_floor_is_checked_and_saved(tmp_path):
     env = make_goal_vec_env(BITS, env_kwargs={"n_bits": 5})
     HPG("MultiInputPolicy", env, seed=0, policy_kwargs={"probability_floor": 1e-12}).save(tmp_path / "model")
     assert HPG.load(tmp_path / "model").policy.probability_floor == 1e-12
+
+
+SERVED = [
+    spaces.MultiBinary(4),
+    spaces.Box(0, 1, (4,), np.float32),
+    spaces.Box(-2, 2, (4,), np.float64),
+    spaces.Box(0, 9, (4,), np.int64),
+    spaces.Box(0, 255, (4,), np.uint8),
+]
+NOT_SERVED = [spaces.Discrete(4), spaces.MultiDiscrete([3, 3]), spaces.Box(0, 255, (3, 8, 8), np.uint8)]
+
+
+@pytest.mark.parametrize("relative_goal", [False, True])
+@pytest.mark.parametrize("space", SERVED, ids=str)
+def test_the_numpy_actor_equals_the_torch_actor_on_every_space_it_serves(space, relative_goal):
+    assert numpy_actor_serves(space)
+    obs_space = spaces.Dict({key: space for key in ("observation", "achieved_goal", "desired_goal")})
+    policy = GoalConditionedPolicy(obs_space, spaces.Discrete(3), lambda _: 1e-3, relative_goal=relative_goal)
+    policy.action_sampler()
+    assert policy._mirror is not None
+    obs_space.seed(0)
+    obs = {key: np.stack([obs_space[key].sample() for _ in range(8)]) for key in obs_space.spaces}
+    with th.no_grad():
+        expected = policy.logits(obs_as_tensor(obs, policy.device)).numpy()
+    np.testing.assert_allclose(policy._mirror.logits(obs), expected, rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("space", NOT_SERVED, ids=str)
+def test_other_observation_spaces_take_the_torch_actor(space):
+    assert not numpy_actor_serves(space)

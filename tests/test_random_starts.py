@@ -15,7 +15,7 @@ from sb3_hindsight.common.cnn import GoalMlpExtractor
 from tests.scripts import load_benchmark_script
 
 th.set_num_threads(1)
-greedy_successes = load_benchmark_script("studies/random_starts/sb3_bit_flipping").greedy_successes
+greedy_successes = load_benchmark_script("studies/random_starts/sb3_bit_flipping.py").greedy_successes
 
 
 def sb3_env(n_envs: int = 1) -> DummyVecEnv:

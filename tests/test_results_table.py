@@ -15,7 +15,7 @@ BF16, FOUR, EMPTY = "sb3_hindsight/BitFlipping16-v0", "sb3_hindsight/FourRooms-v
 
 @pytest.fixture(scope="module")
 def rt():
-    return load_benchmark_script("results_table")
+    return load_benchmark_script("results_table.py")
 
 
 def entry(env_id: str, label: str, mean: float, batch_size: int = 2, setting: str = "s0", **hyperparams) -> dict:
@@ -104,3 +104,47 @@ def test_readme_table_is_the_generated_one(rt):
     block = re.search(re.escape(rt.README_START) + r"\n(.*)\n" + re.escape(rt.README_END), readme, re.DOTALL)
     assert block, "README.md has no results-table block"
     assert block.group(1) == rt.readme_table(rt.load_cells(rt.load_entries())), "run python benchmarks/results_table.py"
+
+
+def test_results_page_opens_with_the_summary_and_the_figures(rt):
+    generated = (ROOT / "docs" / "guide" / "results_ours.rst").read_text()
+    columns, rows, _ = rt.summary(rt.load_cells(rt.load_entries()))
+    head = generated.split(".. list-table::")[1]
+    assert head.startswith(" Average performance at batch size 2") and all(f"- {row[0]}" in head for row in rows)
+    figures = re.findall(r"^\.\. figure:: \S+/results/figures/(\S+)\.png$", head, re.M)
+    assert figures == [name.replace(" ", "_") for name in rt.ENV_NAMES.values()]
+    for name in figures:
+        assert (rt.RESULTS / "figures" / f"{name}.png").is_file()
+
+
+def test_each_figure_draws_the_best_thesis_estimator_beside_dqn_her(rt):
+    cells = rt.load_cells(rt.load_entries())
+    for env_id in rt.ENV_NAMES:
+        drawn = rt.figure_settings(cells, env_id)
+        labels = [cell["label"] for cell in drawn]
+        assert labels[-1] == "DQN+HER" and set(rt.BEYOND) <= set(labels)
+        thesis = [
+            c for (env, label, bs), c in cells.items() if env == env_id and bs == 2 and rt.base_label(label) in rt.LABELS
+        ]
+        assert drawn[0]["mean"] == max(c["mean"] for c in thesis)
+
+
+def _prose_numbers(text: str) -> list[str]:
+    """Every number with two decimals (the tables' precision) in a text."""
+    return re.findall(r"(?<![\w.])\d+\.\d{2}(?![\w.])", text)
+
+
+def test_prose_quotes_only_numbers_of_the_data(rt):
+    known = {f"{v:.2f}" for entry in rt.load_entries() for v in (entry["mean"], entry["std"])}
+    for table in (rt.THESIS, rt.THESIS_BS16):
+        known |= {f"{x:.2f}" for env in table.values() for cell in env.values() for x in cell}
+    known |= {f"{x:.2f}" for env in rt.THESIS_LARGE.values() for bs in env.values() for cell in bs.values() for x in cell}
+    known |= {f"{v:.2f}" for v in rt.OPTIMUM.values()}
+    readme = (ROOT / "README.md").read_text()
+    head, rest = readme.split(rt.README_START)
+    prose = {"README.md": head + rest.split(rt.README_END)[1], "results.rst": (ROOT / "docs/guide/results.rst").read_text()}
+    # the sections numbers (eq. 2.43) are not results
+    unknown = {
+        name: [n for n in _prose_numbers(re.sub(r"eq\. \d+\.\d+", "", text)) if n not in known] for name, text in prose.items()
+    }
+    assert unknown == {"README.md": [], "results.rst": []}, "a number quoted in prose is in no report: quote the data"

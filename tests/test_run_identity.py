@@ -21,7 +21,7 @@ from sb3_hindsight.experiments.config import (
     model_arguments,
     resolve_run_config,
 )
-from sb3_hindsight.experiments.runner import build_model
+from sb3_hindsight.experiments.training import build_model
 
 th.set_num_threads(1)
 RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results"

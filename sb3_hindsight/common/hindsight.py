@@ -21,6 +21,18 @@ from __future__ import annotations
 import torch as th
 
 
+def taken_action_values(values: th.Tensor, actions: th.Tensor) -> th.Tensor:
+    """
+    The entries of the actions taken, ``out[i, g, t] = values[i, g, t, actions[i, t]]``.
+
+    :param values: ``[E, G, T, n_actions]`` one entry per action (log-probabilities, action values).
+    :param actions: ``[E, T]`` action indices.
+    :return: ``[E, G, T]``.
+    """
+    index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*values.shape[:-1], 1)
+    return values.gather(-1, index).squeeze(-1)
+
+
 def log_ratio_cumsum(log_probs: th.Tensor, original_log_probs: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
     """
     Log of the per-decision importance ratios ``rho[i, g, t] = prod_{k<=t} pi(a_k|s_k,g) / pi(a_k|s_k,g_i)``.

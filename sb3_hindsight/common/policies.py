@@ -17,6 +17,7 @@ from stable_baselines3.common.utils import obs_as_tensor
 from torch import nn
 
 from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor, goal_input_dim
+from sb3_hindsight.common.hindsight import taken_action_values
 
 GOAL_KEY = "desired_goal"
 STATE_KEY = "observation"
@@ -142,6 +143,17 @@ class GoalConditionedNetwork(nn.Module):
         return self._head(features, time_steps)
 
 
+def numpy_actor_serves(space: spaces.Space) -> bool:
+    """
+    Whether :class:`NumpyMlpActor` sees an observation space as the torch actor does. It reads raw arrays as float32,
+    which is all SB3's preprocessing does to MultiBinary spaces and to Boxes other than images (it scales those, and
+    one-hot encodes discrete spaces); ``tests/test_policies.py`` checks each kind it serves against the torch actor.
+    """
+    return isinstance(space, spaces.MultiBinary) or (
+        isinstance(space, spaces.Box) and not is_image_space(space, check_channels=False)
+    )
+
+
 class NumpyMlpActor:
     """
     A numpy mirror of an MLP actor, for sampling actions on the CPU one env step at a time.
@@ -208,12 +220,6 @@ class NumpyMlpActor:
         cumulative = np.exp(logits - logits.max(axis=1, keepdims=True)).cumsum(axis=1)
         uniform = th.rand(len(logits), 1).numpy() * cumulative[:, -1:]
         return np.minimum((cumulative < uniform).sum(axis=1), self.n_actions - 1)
-
-
-def _taken(log_probs: th.Tensor, actions: th.Tensor) -> th.Tensor:
-    """Entries ``[E, G, T]`` of the actions taken, from ``log_probs`` ``[E, G, T, n_actions]`` and ``actions`` ``[E, T]``."""
-    index = actions.long().reshape(actions.shape[0], 1, actions.shape[1], 1).expand(*log_probs.shape[:-1], 1)
-    return log_probs.gather(-1, index).squeeze(-1)
 
 
 class GoalConditionedPolicy(BasePolicy):
@@ -323,13 +329,7 @@ class GoalConditionedPolicy(BasePolicy):
         self._float_boxes_only = all(
             isinstance(space, spaces.Box) and space.dtype == np.float32 for space in observation_space.spaces.values()
         )
-        # The numpy actor reads raw arrays as float32, which is all SB3's preprocessing does to MultiBinary spaces
-        # and to Boxes other than images (it scales those, and one-hot encodes discrete spaces).
-        self._float_cast_only = all(
-            isinstance(space, spaces.MultiBinary)
-            or (isinstance(space, spaces.Box) and not is_image_space(space, check_channels=False))
-            for space in observation_space.spaces.values()
-        )
+        self._float_cast_only = all(numpy_actor_serves(space) for space in observation_space.spaces.values())
         n_actions = int(action_space.n)
 
         self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_actions, self.net_arch, activation_fn)
@@ -494,7 +494,7 @@ class GoalConditionedPolicy(BasePolicy):
         """
         n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
         if action_mask is None or n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
-            return _taken(self.action_log_probs(self.goal_logits(obs, goals)), actions)
+            return taken_action_values(self.action_log_probs(self.goal_logits(obs, goals)), actions)
         # Each real (episode, step) becomes a one-step "episode" with its episode's goals: [R, 1, ...] states.
         episode_idx, step_idx = action_mask.nonzero(as_tuple=True)
         rows = {key: value[episode_idx, step_idx].unsqueeze(1) for key, value in obs.items()}
@@ -518,7 +518,7 @@ class GoalConditionedPolicy(BasePolicy):
         logits = self.goal_logits(obs, goals)
         exact = th.log_softmax(logits, dim=-1)
         entropy = -(exact.exp() * exact).sum(-1)
-        return _taken(self.action_log_probs(logits), actions), entropy
+        return taken_action_values(self.action_log_probs(logits), actions), entropy
 
     def goal_action_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
         """

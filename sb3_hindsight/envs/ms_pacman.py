@@ -33,10 +33,10 @@ Observation
 
 Reachable cells
     :data:`REACHABLE_CELLS` is a committed table computed by :func:`find_reachable_cells` (script
-    ``benchmarks/build_ms_pacman_cells.py``): a breadth-first search over emulator states from the post-start-up
-    state, trying every action and keeping the states whose (player position, direction byte, frame parity) is
-    new, with the ghosts parked in their pen (RAM writes, search only) so that no branch dies. The search at
-    2-frame granularity (every player position) and the one at the env's 13-frame steps give the same 160
+    ``benchmarks/studies/ms_pacman_cells/build_ms_pacman_cells.py``): a breadth-first search over emulator states
+    from the post-start-up state, trying every action and keeping the states whose (player position, direction byte,
+    frame parity) is new, with the ghosts parked in their pen (RAM writes, search only) so that no branch dies. The
+    search at 2-frame granularity (every player position) and the one at the env's 13-frame steps give the same 160
     cells, all within 17 steps of the start, and the table equals the ``is_valid_goal`` table of the original
     HPG code. ``tests/test_ms_pacman.py`` reruns the fast search and checks it against the table.
 

@@ -27,6 +27,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvO
 from sb3_hindsight.envs.bit_flipping import BitFlippingEnv, render_bits_rgb
 from sb3_hindsight.envs.core import GoalEnv, GoalInfo, goal_reward_terminated_truncated
 from sb3_hindsight.envs.grid_world import GridWorldEnv, render_grid_rgb
+from sb3_hindsight.envs.registration import register_envs
 
 _GOAL_METHODS = ("compute_reward", "compute_terminated", "compute_truncated")
 _STATEFUL_METHODS = ("reset", "step", "render", "close")
@@ -457,8 +458,6 @@ def make_goal_vec_env(
     env_class: Any = env_id
     kwargs = env_kwargs
     if isinstance(env_id, str):
-        from sb3_hindsight.envs import register_envs
-
         register_envs()
         env_class = None
         if env_id in gym.registry:

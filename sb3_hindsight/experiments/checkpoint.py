@@ -3,7 +3,7 @@ Checkpoints of runs in progress: a long run that is stopped (a killed sweep, the
 from its last checkpoint exactly as if it had never stopped.
 
 A checkpoint is one file beside the run's folder, ``<log folder>/<algo>/.checkpoint-<run name>.pkl.gz``
-(:func:`~sb3_hindsight.experiments.runner.checkpoint_path_for`), replaced atomically. It holds the model as
+(:func:`~sb3_hindsight.experiments.storage.checkpoint_path_for`), replaced atomically. It holds the model as
 :meth:`~sb3_hindsight.common.base.HindsightAlgorithm.save` writes it (with the RNG states, the training env's state
 and the episodes in progress) and the evaluations so far with the evaluation env's state. Exact continuation needs
 envs with ``get_state`` / ``set_state``: the package's envs have them; with other envs the run continues from
@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import gzip
 import io
-import os
 import pickle
 import time
 import warnings
@@ -24,8 +23,8 @@ from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback
 
+from sb3_hindsight.common.files import write_atomic
 from sb3_hindsight.evaluation import GreedyEvalCallback
-from sb3_hindsight.experiments.runner import temp_sibling
 
 #: Format of the checkpoint file; a checkpoint of another format is not used.
 CHECKPOINT_FORMAT = 1
@@ -56,9 +55,8 @@ def write_checkpoint(
         "resumed_at": list(resumed_at),
     }
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = temp_sibling(path)  # a process killed while writing leaves it to clean_stale_temporaries
-    tmp.write_bytes(gzip.compress(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL), compresslevel=1))
-    os.replace(tmp, path)
+    # a process killed while writing leaves its temporary file to clean_stale_temporaries
+    write_atomic(path, gzip.compress(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL), compresslevel=1))
 
 
 def read_checkpoint(path: Path, run_hash: str) -> dict[str, Any] | None:

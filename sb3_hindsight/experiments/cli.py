@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import importlib
+import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -30,7 +31,7 @@ from sb3_hindsight.experiments.config import (
     parse_hyperparams,
     resolve_run_config,
 )
-from sb3_hindsight.experiments.runner import DEFAULT_CHECKPOINT_INTERVAL_S
+from sb3_hindsight.experiments.training import DEFAULT_CHECKPOINT_INTERVAL_S, get_algos
 
 PROG = "sb3-hindsight"
 
@@ -105,6 +106,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sweep.add_argument("--dry-run", action="store_true", help="list the runs that are not finished yet and train nothing")
 
+    reproduce = commands.add_parser("reproduce", help="run the sweeps of a cells file (benchmarks/cells.yml), resumable")
+    reproduce.add_argument("cells", help="cells file: sweeps grouped in named parts")
+    reproduce.add_argument("--only", nargs="+", default=None, metavar="PART", help="run these parts only (default: all)")
+    reproduce.add_argument("--list", action="store_true", help="list the parts and their cells, and run nothing")
+    reproduce.add_argument("--dry-run", action="store_true", help="list the runs that are not finished yet and train nothing")
+    reproduce.add_argument("--workers", type=int, default=None, help="parallel runs per sweep (default: the usable cores)")
+    reproduce.add_argument("--backend", choices=("process", "ray"), default=None, help="as for sweep")
+    reproduce.add_argument("--address", default=None, help="address of a running Ray cluster, as for sweep")
+    reproduce.add_argument("--no-reports", action="store_true", help="skip the reports of the cells' folders after the runs")
+
     report = commands.add_parser("report", help="tables and plots in the thesis's format from a results folder")
     report.add_argument("log_folder", help="results root (searched recursively for evaluations.npz)")
     report.add_argument("--out", default=None, help="output folder (default: LOG_FOLDER/report)")
@@ -114,10 +125,6 @@ def build_parser() -> argparse.ArgumentParser:
         "--bootstrap-method", default="percentile", choices=("percentile", "basic", "BCa"), help="scipy bootstrap method"
     )
     return parser
-
-
-def _algorithms() -> dict[str, type]:
-    return dict(importlib.import_module("sb3_hindsight").ALGOS)
 
 
 def _check_env(env_id: str, gym_packages: Sequence[str]) -> None:
@@ -136,7 +143,7 @@ def _check_env(env_id: str, gym_packages: Sequence[str]) -> None:
 
 
 def _validated(args: argparse.Namespace) -> tuple[type, set[str] | None]:
-    algos = _algorithms()
+    algos = get_algos()
     if args.algo not in algos:
         raise ConfigError(f"unknown algorithm {args.algo!r}; choose one of: {', '.join(sorted(algos))}.")
     _check_env(args.env, args.gym_packages)
@@ -183,7 +190,7 @@ def _checkpoint_interval_s(args: argparse.Namespace) -> float | None:
 def cmd_train(args: argparse.Namespace) -> int:
     """:param args: parsed ``train`` arguments
     :return: exit code"""
-    from sb3_hindsight.experiments.runner import run_single
+    from sb3_hindsight.experiments.training import run_single
 
     _, allowed = _validated(args)
     config = _resolve(args, args.seed, parse_hyperparams(args.hyperparams), allowed)
@@ -208,7 +215,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from tqdm.auto import tqdm
 
     from sb3_hindsight.experiments.report import count_noun
-    from sb3_hindsight.experiments.runner import expand_sweep, is_finished, load_summary, print_dry_run, run_dir_for, run_sweep
+    from sb3_hindsight.experiments.scheduling import expand_sweep, print_dry_run, run_sweep
+    from sb3_hindsight.experiments.storage import is_finished, load_summary, run_dir_for
 
     _, allowed = _validated(args)
     if args.runs < 1:
@@ -259,6 +267,32 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 1 if result.failed else 0
 
 
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    """:param args: parsed ``reproduce`` arguments
+    :return: exit code"""
+    from sb3_hindsight.experiments.reproduce import load_cells, run_cells, select_parts
+
+    cells = select_parts(load_cells(args.cells), args.only)
+    parser = build_parser()
+    for cell in cells:
+        if cell.script is None:
+            try:
+                _validated(parser.parse_args(cell.sweep_argv()))
+            except SystemExit as error:  # argparse has printed why
+                raise ConfigError(f"cell {cell.name()} is not a valid sweep: {shlex.join(cell.sweep_argv())}") from error
+    if args.list:
+        for cell in cells:
+            command = [PROG, *cell.sweep_argv()] if cell.script is None else ["python", *cell.script_command(False)[1:]]
+            print(f"{cell.name()}: {shlex.join(command)}")
+        return 0
+    flags = [
+        *(["--workers", str(args.workers)] if args.workers else []),
+        *(["--backend", args.backend] if args.backend else []),
+    ]
+    flags += ["--address", args.address] if args.address else []
+    return run_cells(cells, main, dry_run=args.dry_run, sweep_flags=flags, reports=not args.no_reports)
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     """:param args: parsed ``report`` arguments
     :return: exit code"""
@@ -288,7 +322,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return {"train": cmd_train, "sweep": cmd_sweep, "report": cmd_report}[args.command](args)
+        return {"train": cmd_train, "sweep": cmd_sweep, "reproduce": cmd_reproduce, "report": cmd_report}[args.command](args)
     except ConfigError as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2

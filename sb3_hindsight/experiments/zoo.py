@@ -144,7 +144,7 @@ def make_experiment_manager(variant: str | None = None, protocol_overrides: dict
 
         def create_callbacks(self) -> None:
             from sb3_hindsight.evaluation import GreedyEvalCallback, StopTrainingAfterNBatches
-            from sb3_hindsight.experiments.runner import result_metadata
+            from sb3_hindsight.experiments.training import result_metadata
 
             zoo_eval_freq, self.eval_freq = self.eval_freq, -1  # no rl-zoo EvalCallback: ours replaces it
             super().create_callbacks()

@@ -4,16 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
-import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_hindsight.common import hindsight
-from sb3_hindsight.common.episode_buffer import HindsightData
+from sb3_hindsight.common.actor_critic import ActorCritic, Critic, ExpectedSarsaCritic, HindsightMonteCarloCritic
 from sb3_hindsight.common.policies import GoalConditionedPolicy
-from sb3_hindsight.hac.hac import _ActorCritic
 
 
-class HAHC(_ActorCritic):
+class HAHC(ActorCritic):
     """
     Hindsight actor hindsight critic (thesis 3.4): the actor of :class:`~sb3_hindsight.HAC`, with a critic that is
     fit in hindsight on every hindsight goal of the batch as well as on the original goals, by off-policy
@@ -59,8 +56,7 @@ class HAHC(_ActorCritic):
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
-    critic_choices = ("mc", "expected_sarsa")
-    hindsight_critic = True
+    critic_classes = {"mc": HindsightMonteCarloCritic, "expected_sarsa": ExpectedSarsaCritic}
 
     def __init__(
         self,
@@ -94,52 +90,8 @@ class HAHC(_ActorCritic):
             **kwargs,
         )
 
-    def _critic_kind(self) -> str | None:
-        return "q" if self.critic == "expected_sarsa" else "value"
-
-    def _policy_log_probs(self, data: HindsightData, goals: th.Tensor) -> tuple[th.Tensor, th.Tensor | None]:
-        if self.critic != "expected_sarsa":
-            return super()._policy_log_probs(data, goals)
-        # One forward over every state, the last included: Expected SARSA needs pi(. | s_{t+1}, g).
-        policy = self.policy
-        logits = policy.goal_logits(data.observations, goals)
-        actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*logits.shape[:2], -1, 1)
-        log_probs = policy.action_log_probs(logits[:, :, :-1]).gather(-1, actions).squeeze(-1)
-        return log_probs, th.softmax(logits.detach(), dim=-1)
-
-    def _state_values(self, critic_out: th.Tensor, probs: th.Tensor | None) -> th.Tensor:
-        if self.critic != "expected_sarsa":
-            return critic_out[..., 0]
-        assert probs is not None
-        return hindsight.expected_values(critic_out, probs)
-
-    def _critic_loss(
-        self,
-        data: HindsightData,
-        critic_out: th.Tensor,
-        rewards: th.Tensor,
-        alive: th.Tensor,
-        bootstrap: th.Tensor | None,
-        log_probs: th.Tensor,
-        probs: th.Tensor | None,
-    ) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
-        if self.critic == "mc":
-            if bootstrap is not None:
-                rewards = hindsight.bootstrapped_rewards(rewards, critic_out[:, :, 1:, 0], bootstrap)
-            original_log_probs = log_probs[:, -1]
-            targets = hindsight.hindsight_value_targets(
-                log_probs,
-                original_log_probs,
-                data.action_mask,
-                rewards,
-                self.correct_first_action,
-                self.weighted_critic_targets,
-            )
-            if not self.weighted_critic_targets:
-                self._refuse_overflow(targets, "ordinary importance-sampling critic targets", "weighted_critic_targets=True")
-            return critic_out[:, :, :-1, 0], targets * alive, alive
-        assert probs is not None
-        actions = data.actions.long().reshape(data.actions.shape[0], 1, -1, 1).expand(*critic_out.shape[:2], -1, 1)
-        taken = critic_out[:, :, :-1].gather(-1, actions).squeeze(-1)
-        targets = hindsight.expected_sarsa_targets(rewards, critic_out[:, :, 1:].detach(), probs[:, :, 1:], alive, bootstrap)
-        return taken, targets, alive
+    def _make_critic(self) -> Critic:
+        critic_class = self.critic_classes[self.critic]
+        if issubclass(critic_class, HindsightMonteCarloCritic):  # the options are the Monte-Carlo critic's
+            return critic_class(self.correct_first_action, self.weighted_critic_targets)
+        return critic_class()

@@ -11,7 +11,7 @@ Usage (the numbers in ``README.md`` beside this file)::
 
 Each run is scored by the mean return of 256 greedy episodes of its final policy (the evaluation env of the
 thesis protocol, seeded from the run seed). Seeds 5-9 are disjoint from the searches' seeds (0-2) that chose the
-defaults. The output JSON holds every run's score with the provenance of ``sb3_hindsight.experiments.metadata``.
+defaults. The output JSON holds every run's score with the provenance of ``sb3_hindsight.common.metadata``.
 """
 
 from __future__ import annotations
@@ -27,9 +27,9 @@ import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
 from sb3_hindsight import GCPG, HAC, HAHC, HPG
+from sb3_hindsight.common.metadata import run_metadata, to_json
 from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.evaluation import StopTrainingAfterNBatches, eval_seed, evaluate_greedy
-from sb3_hindsight.experiments.metadata import run_metadata, to_json
 
 #: (label, class, the arguments that name the estimator)
 ESTIMATORS: list[tuple[str, type, dict[str, Any]]] = [

@@ -19,9 +19,9 @@ import numpy as np
 import torch as th
 
 from sb3_hindsight import ALGOS
+from sb3_hindsight.common.metadata import run_metadata, to_json
 from sb3_hindsight.envs.grid_world import GOAL_GROUPS
 from sb3_hindsight.evaluation import success_by_goal_group
-from sb3_hindsight.experiments.metadata import run_metadata, to_json
 
 ENV_ID = "sb3_hindsight/FourRooms-v0"
 

@@ -24,7 +24,7 @@ from stable_baselines3.common.envs import BitFlippingEnv
 from torch import nn
 
 from sb3_hindsight import HPPO
-from sb3_hindsight.experiments.metadata import run_metadata, to_json
+from sb3_hindsight.common.metadata import run_metadata, to_json
 
 N_BITS = 8
 EPISODES_PER_BATCH = 20

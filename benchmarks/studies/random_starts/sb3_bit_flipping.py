@@ -13,10 +13,10 @@ Usage (the numbers in ``README.md`` beside this file)::
 
 ``dqn_her`` is SB3's ``DQN`` with ``HerReplayBuffer`` and the settings of ``benchmarks/dqn_her.py`` (``future``, 4
 sampled goals, [256, 256], a buffer that holds every step), its epsilon decaying over the first 20% of the steps
-(SB3's own schedule), trained on the -1/0 reward (our envs through that script's ``MinusOneRewardWrapper``).
+(SB3's own schedule), trained on the -1/0 reward (our envs through the same wrapper, :class:`MinusOneRewardWrapper`).
 
 Each line of ``--out`` is one run: its settings, seed, successes at each ``--eval-at`` step count and seconds, with
-the provenance of ``sb3_hindsight.experiments.metadata``. The 100 evaluation episodes start from the env's reset with
+the provenance of ``sb3_hindsight.common.metadata``. The 100 evaluation episodes start from the env's reset with
 seeds 1000-1099; an on-policy algorithm is evaluated at the end of the first batch that reaches each step count.
 """
 
@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 import torch as th
 from stable_baselines3 import DQN, HerReplayBuffer
 from stable_baselines3.common.base_class import BaseAlgorithm
@@ -40,13 +41,47 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 from torch import nn
 
 from sb3_hindsight import ALGOS
-from sb3_hindsight.experiments.metadata import run_metadata, to_json
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from dqn_her import MinusOneRewardWrapper, dqn_kwargs_for  # noqa: E402 - a benchmarks/ script
+from sb3_hindsight.common.metadata import run_metadata, to_json
+from sb3_hindsight.envs.core import goal_success
 
 #: ``--env`` value for SB3's own ``BitFlippingEnv``.
 SB3_ENV = "sb3"
+
+
+class MinusOneRewardWrapper(gym.Wrapper):
+    """
+    HER's -1/0 reward on one of our goal envs (0 for the action that reaches the goal), as the wrapper of
+    ``benchmarks/dqn_her.py`` (``tests/test_random_starts.py`` checks that they agree).
+    """
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        obs, _, terminated, truncated, info = self.env.step(action)
+        return obs, 0.0 if info["is_success"] else -1.0, terminated, truncated, info
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> np.ndarray:
+        return np.where(goal_success(achieved_goal, desired_goal), 0.0, -1.0).astype(np.float32)
+
+
+def dqn_kwargs_for(n_batches: int, max_episode_steps: int) -> dict[str, Any]:
+    """
+    :return: DQN's arguments of ``benchmarks/dqn_her.py`` for a budget of ``n_batches`` batches of 2 episodes (its
+        buffer holds every step; ``tests/test_random_starts.py`` checks that they agree)
+    """
+    return {
+        "learning_rate": 1e-3,
+        "buffer_size": int(2 * n_batches * max_episode_steps),
+        "learning_starts": 300,
+        "batch_size": 256,
+        "gamma": 0.98,
+        "train_freq": 1,
+        "gradient_steps": 1,
+        "target_update_interval": 500,
+        "exploration_fraction": 0.2,
+        "exploration_initial_eps": 1.0,
+        "exploration_final_eps": 0.02,
+        "policy_kwargs": {"net_arch": [256, 256]},
+        "replay_buffer_kwargs": {"n_sampled_goal": 4, "goal_selection_strategy": "future"},
+    }
 
 
 def make_env(env_id: str, n_bits: int, env_kwargs: dict[str, Any], minus_one_reward: bool = False) -> gym.Env:

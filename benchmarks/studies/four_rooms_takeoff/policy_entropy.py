@@ -9,7 +9,7 @@ onto one action everywhere shows an entropy of 0 and one share of 1. Writes the 
 
 Usage::
 
-    python benchmarks/policy_entropy.py benchmarks/results/search/fourrooms-takeoff \\
+    python benchmarks/studies/four_rooms_takeoff/policy_entropy.py benchmarks/results/search/fourrooms-takeoff \\
         --env sb3_hindsight/FourRooms-v0 --out benchmarks/results/search/fourrooms-takeoff/policy_entropy.md
 """
 

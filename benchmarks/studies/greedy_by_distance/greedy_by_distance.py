@@ -24,7 +24,7 @@ backwards, HAC's too (RESULTS.md, "What the learned critics rank").
 
 Usage (benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md, 50 runs of about a minute)::
 
-    python benchmarks/greedy_by_distance.py --seeds 0 1 2 3 4 5 6 7 8 9 \\
+    python benchmarks/studies/greedy_by_distance/greedy_by_distance.py --seeds 0 1 2 3 4 5 6 7 8 9 \\
         --compare benchmarks/results/definitive/bitflip8-b5000 \\
         --out benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md \\
         --setting "HPG-b5000: hpg learning_rate=1e-3" \\
@@ -35,7 +35,7 @@ Usage (benchmarks/results/definitive/bitflip8-b5000/greedy_by_distance.md, 50 ru
 
 and the critic's advantages (benchmarks/results/definitive/bitflip8-b5000/critic_by_distance.md)::
 
-    python benchmarks/greedy_by_distance.py --critic --seeds 0 1 2 \\
+    python benchmarks/studies/greedy_by_distance/greedy_by_distance.py --critic --seeds 0 1 2 \\
         --compare benchmarks/results/definitive/bitflip8-b5000 \\
         --out benchmarks/results/definitive/bitflip8-b5000/critic_by_distance.md \\
         --setting "HAC_MC-frozen-critic-b5000: hac critic=mc learning_rate=1e-3 critic_learning_rate=0" \\
@@ -46,7 +46,6 @@ and the critic's advantages (benchmarks/results/definitive/bitflip8-b5000/critic
 from __future__ import annotations
 
 import argparse
-import tempfile
 from itertools import product
 from pathlib import Path
 from typing import Any
@@ -56,8 +55,11 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
-from sb3_hindsight.experiments import runner
-from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
+from sb3_hindsight.envs import make_goal_vec_env
+from sb3_hindsight.evaluation import GreedyEvalCallback, eval_seed
+from sb3_hindsight.experiments.config import RunConfig, parse_hyperparams, resolve_run_config
+from sb3_hindsight.experiments.storage import run_dir_for
+from sb3_hindsight.experiments.training import build_model
 
 
 def critic_state_values(policy: Any, states: np.ndarray, goals: np.ndarray, time_steps: np.ndarray) -> np.ndarray:
@@ -187,16 +189,25 @@ class GreedyByDistanceProbe(BaseCallback):
         return np.where(right, advantages, -np.inf).max(axis=1) > np.where(right, -np.inf, advantages).max(axis=1)
 
 
-def probing_builder(probe: GreedyByDistanceProbe, build_model: Any = runner.build_model) -> Any:
-    """``runner.build_model`` whose models run ``probe`` beside the runner's callbacks."""
+def train_with_probe(config: RunConfig, probe: GreedyByDistanceProbe) -> np.ndarray:
+    """
+    Train the run of ``config`` as the runner does (its envs, model and evaluation, in the same order), with ``probe``
+    beside the evaluation; nothing is stored (the runner takes no callbacks of its own, so this one-off trains the
+    run itself).
 
-    def build(*args: Any, **kwargs: Any) -> Any:
-        model = build_model(*args, **kwargs)
-        learn = model.learn
-        model.learn = lambda *, callback, **learn_kwargs: learn(callback=CallbackList([callback, probe]), **learn_kwargs)
-        return model
-
-    return build
+    :return: the evaluations' returns, ``[evaluations, episodes]`` (``results`` of the run's ``evaluations.npz``)
+    """
+    th.set_num_threads(1)
+    env = make_goal_vec_env(config.env_id, n_envs=config.n_envs, seed=config.seed, env_kwargs=config.env_kwargs)
+    eval_env = make_goal_vec_env(
+        config.env_id, n_envs=config.n_eval_episodes, seed=eval_seed(config.seed), env_kwargs=config.env_kwargs
+    )
+    evaluation = GreedyEvalCallback(eval_env, eval_freq=config.eval_freq, n_eval_episodes=config.n_eval_episodes)
+    model = build_model(config, env)
+    model.learn(n_batches=config.n_batches, callback=CallbackList([evaluation, probe]))
+    env.close()
+    eval_env.close()
+    return np.asarray(evaluation.evaluations_results)
 
 
 def distance_tables(probe: GreedyByDistanceProbe, n_rows: int) -> list[str]:
@@ -307,12 +318,9 @@ def main() -> None:
             )
             probe = GreedyByDistanceProbe(args.env, args.probe_every, critic=args.critic)
             probes[label].append(probe)
-            runner.build_model = probing_builder(probe)
-            with tempfile.TemporaryDirectory() as folder:
-                summary = runner.train_into(config, folder)
-                results = np.load(Path(folder) / "evaluations.npz")["results"]
+            results = train_with_probe(config, probe)
             note = ""
-            committed = runner.run_dir_for(config, args.compare) / "evaluations.npz" if args.compare else None
+            committed = run_dir_for(config, args.compare) / "evaluations.npz" if args.compare else None
             if committed is not None and committed.exists():
                 committed_results = np.load(committed)["results"]
                 differ = np.flatnonzero((committed_results != results).any(axis=1))
@@ -324,7 +332,7 @@ def main() -> None:
                     )
             block = [
                 f"**{label}**, seed {seed} (`{algo} {' '.join(hyperparams)}`): average performance "
-                f"{summary['average_performance']:.3f}{note}",
+                f"{results.mean(axis=1).mean():.3f}{note}",
                 "",
                 *distance_tables(probe, args.rows),
                 "",
@@ -334,7 +342,7 @@ def main() -> None:
     header = [
         f"{args.env}, {args.n_batches} batches, seeds {' '.join(map(str, args.seeds))}: the greedy policy per distance d",
         f"to the goal, every {args.probe_every} batches, over all goals and the optimal paths' (state, goal) pairs at once.",
-        "Written by `benchmarks/greedy_by_distance.py` (its docstring has the command).",
+        "Written by `benchmarks/studies/greedy_by_distance/greedy_by_distance.py` (its README has the commands).",
         "",
         "Share of right greedy actions per (state, goal) distance, mean over the seeds and the probes of each window:",
         "",

@@ -11,8 +11,9 @@ A run that never reaches ``--learned`` counts from its first evaluation. Writes 
 
 Usage::
 
-    python benchmarks/curve_swings.py benchmarks/results/definitive/fourrooms benchmarks/results/search/fourrooms-bs16 \\
-        --env sb3_hindsight/FourRooms-v0 --batch-size 16 --learned 8 --out benchmarks/results/curve_swings/fourrooms_bs16.md
+    python benchmarks/studies/curve_swings/curve_swings.py benchmarks/results/definitive/fourrooms \\
+        benchmarks/results/search/fourrooms-bs16 --env sb3_hindsight/FourRooms-v0 --batch-size 16 --learned 8 \\
+        --out benchmarks/results/curve_swings/fourrooms_bs16.md
 """
 
 from __future__ import annotations
@@ -49,8 +50,8 @@ def main() -> None:
     args = parser.parse_args()
 
     lines = [
-        f"`python benchmarks/curve_swings.py {' '.join(args.folders)} --env {args.env} --batch-size {args.batch_size} "
-        f"--learned {args.learned} --drop {args.drop}`",
+        f"`python benchmarks/studies/curve_swings/curve_swings.py {' '.join(args.folders)} --env {args.env} "
+        f"--batch-size {args.batch_size} --learned {args.learned} --drop {args.drop}`",
         "",
         "| folder | algorithm | learning rates | runs | average performance | learned at (evaluation) | swing |",
         "|---|---|---|---|---|---|---|",

@@ -10,17 +10,19 @@ with ``rho[i, g, u, j] = prod_{m=u+1}^{j} pi(a_m|s_m,g) / pi(a_m|s_m,g_i)`` and 
 relabelled episodes (an episode counts from the step ``u`` it reaches). On-policy it is the batch's return from
 ``u`` divided by its number of remaining steps. This script trains that variant with the runner's protocol into a
 results folder (resumable; label ``HAHC_MC-floor-as-printed``), so ``sb3-hindsight report`` shows it beside the
-package's rows.
+package's rows. The runner builds its models from ``sb3_hindsight.ALGOS``: the script registers its subclass there
+under a name of its own, ``hahc_as_printed`` (the committed runs' ``algo``), and replaces nothing of the package.
 
 Usage (the runs in benchmarks/results/search/bitflip16-floor)::
 
-    python benchmarks/eq310_as_printed.py -f benchmarks/results/search/bitflip16-floor --seeds 0 1 \\
+    python benchmarks/studies/hahc_critic/eq310_as_printed.py -f benchmarks/results/search/bitflip16-floor --seeds 0 1 \\
         --critic-rates 1e-4 1e-5 1e-6
 """
 
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 import torch as th
 
@@ -29,11 +31,17 @@ from sb3_hindsight import HAHC
 from sb3_hindsight.common import hindsight
 from sb3_hindsight.common.episode_buffer import HindsightData
 from sb3_hindsight.experiments.config import default_config_file, parse_hyperparams, resolve_run_config
-from sb3_hindsight.experiments.runner import print_dry_run, run_dir_for, run_single
+from sb3_hindsight.experiments.scheduling import print_dry_run
+from sb3_hindsight.experiments.storage import run_dir_for
+from sb3_hindsight.experiments.training import run_single
 
-from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
-
+#: its name in ``sb3_hindsight.ALGOS``
 ALGO = "hahc_as_printed"
+#: ``--hyperparams`` item of the ``-floor`` rows: the thesis's networks and init with the original HPG code's
+#: probability floor (the runs' setting)
+FLOOR_POLICY = (
+    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
+)
 
 
 def printed_eq310_targets(
@@ -61,7 +69,12 @@ def printed_eq310_targets(
 
 
 class PrintedEq310HAHC(HAHC):
-    """HAHC with the Monte-Carlo critic regressed on :func:`printed_eq310_targets`."""
+    """HAHC with the Monte-Carlo critic regressed on :func:`printed_eq310_targets` (it overrides ``HAHC._critic_loss``)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        if not callable(getattr(HAHC, "_critic_loss", None)):  # else this class would train the package's critic
+            raise TypeError("HAHC has no _critic_loss any more: PrintedEq310HAHC must override its new critic hook.")
+        super().__init__(*args, **kwargs)
 
     def _critic_loss(
         self,
@@ -89,7 +102,7 @@ def main() -> None:
     parser.add_argument("--dry-run", action="store_true", help="list the runs that are not finished and train nothing")
     args = parser.parse_args()
 
-    sb3_hindsight.ALGOS[ALGO] = PrintedEq310HAHC  # the runner builds models from this registry
+    sb3_hindsight.ALGOS[ALGO] = PrintedEq310HAHC  # a name of its own in the registry the runner builds models from
     configs = []
     for critic_rate in args.critic_rates:
         for seed in args.seeds:

@@ -29,7 +29,8 @@ description) and prints a table. Timings on a shared machine: see ``machine.load
 
 Usage::
 
-    python benchmarks/large_envs.py [--repeats N] [--quick] [--no-gcpg] [--out benchmarks/results/large_envs]
+    python benchmarks/studies/large_envs/large_envs.py [--repeats N] [--quick] [--no-gcpg] \\
+        [--out benchmarks/results/large_envs]
 
 Full thesis-budget runs (Table 4.2) on a GPU machine
 ----------------------------------------------------
@@ -99,7 +100,7 @@ and HPG and GCPG run there for 2000 of the 12500 batches at the configs' rate (s
 1.1-2.6 h per run; ``benchmarks/results/reduced/mspacman-bs16-b2000/``), HPG also without the cap on active goals
 (seeds 0-1; ``benchmarks/results/search/mspacman-bs16-allgoals/``)::
 
-    WORKERS=2 bash benchmarks/reproduce.sh large_envs_reduced
+    sb3-hindsight reproduce benchmarks/cells.yml --only large_envs_reduced --workers 2
 """
 
 from __future__ import annotations
@@ -117,20 +118,20 @@ import tracemalloc
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))  # measure this checkout, whatever copy of the package is installed
+import numpy as np
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from torch.profiler import ProfilerActivity, profile
 
-import numpy as np  # noqa: E402
-import torch as th  # noqa: E402
-from stable_baselines3.common.callbacks import BaseCallback, CallbackList  # noqa: E402
-from torch.profiler import ProfilerActivity, profile  # noqa: E402
+import sb3_hindsight
+from sb3_hindsight.common.metadata import package_versions
+from sb3_hindsight.envs import make_goal_vec_env
+from sb3_hindsight.evaluation import StopTrainingAfterNBatches, evaluate_greedy
+from sb3_hindsight.experiments.config import model_arguments, resolve_run_config
+from sb3_hindsight.experiments.training import build_model
 
-import sb3_hindsight  # noqa: E402
-from sb3_hindsight.envs import make_goal_vec_env  # noqa: E402
-from sb3_hindsight.evaluation import StopTrainingAfterNBatches, evaluate_greedy  # noqa: E402
-from sb3_hindsight.experiments.config import model_arguments, resolve_run_config  # noqa: E402
-from sb3_hindsight.experiments.metadata import package_versions  # noqa: E402
-from sb3_hindsight.experiments.runner import build_model  # noqa: E402
+#: the repository root (its ``zoo_configs`` and ``benchmarks/results``)
+ROOT = Path(__file__).resolve().parents[3]
 
 MIB = 2**20
 ENVS = {"Ms. Pac-man": "sb3_hindsight/MsPacmanGoal-v0", "FetchPush": "sb3_hindsight/FetchPushDiscrete-v0"}
@@ -141,8 +142,9 @@ EVAL_PROBE_EPISODES = {"Ms. Pac-man": 24, "FetchPush": 32}
 
 
 # ------------------------------------------------------------------------------------------------ measuring
-def _proc_status_kib(field: str) -> int:
-    with open("/proc/self/status") as f:
+def _proc_kib(field: str, path: str = "/proc/self/status") -> int:
+    """:return: the KiB of ``field`` in a ``/proc`` file (``VmRSS`` of this process; ``MemTotal`` of ``/proc/meminfo``)"""
+    with open(path) as f:
         for line in f:
             if line.startswith(field + ":"):
                 return int(line.split()[1])
@@ -193,7 +195,7 @@ class Probe(BaseCallback):
         def timed_prepare():
             if self._phase() == "memory":
                 self._rss_reset = _reset_peak_rss()
-                self._rss_before = _proc_status_kib("VmRSS")
+                self._rss_before = _proc_kib("VmRSS")
                 tracemalloc.start()
                 data = prepare()
                 self.memory["prepare_peak_mib"] = tracemalloc.get_traced_memory()[1] / MIB
@@ -211,7 +213,7 @@ class Probe(BaseCallback):
                     stats = update(data)
                 self.memory["update_peak_mib"] = _torch_peak_bytes(prof) / MIB
                 if self._rss_reset:
-                    self.memory["rss_peak_growth_mib"] = (_proc_status_kib("VmHWM") - self._rss_before) / 1024
+                    self.memory["rss_peak_growth_mib"] = (_proc_kib("VmHWM") - self._rss_before) / 1024
                 self.memory.update({k: self._row[k] for k in ("n_goals", "rows", "batch_obs_mib")})
             else:
                 start = time.perf_counter()
@@ -319,12 +321,11 @@ def measure_evaluation(model: Any, env_id: str, n_episodes: int, env_kwargs: dic
 
 _RSS_PER_ENV = """
 import json, sys
-sys.path.insert(0, sys.argv[1])
 from sb3_hindsight.envs import make_goal_vec_env
 import numpy as np
 def rss():
     return next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmRSS:"))
-env_id, n, kwargs = sys.argv[2], int(sys.argv[3]), json.loads(sys.argv[4])
+env_id, n, kwargs = sys.argv[1], int(sys.argv[2]), json.loads(sys.argv[3])
 make_goal_vec_env(env_id, n_envs=1, seed=0, env_kwargs=kwargs).reset()  # imports, ROM / model files
 before = rss()
 env = make_goal_vec_env(env_id, n_envs=n, seed=0, env_kwargs=kwargs)
@@ -337,7 +338,7 @@ print((rss() - before) / 1024 / n)
 
 def rss_per_env(env_id: str, n_envs: int, env_kwargs: dict[str, Any]) -> float:
     """MiB of resident memory per evaluation sub-env, measured in a fresh process (no reused heap)."""
-    command = [sys.executable, "-c", _RSS_PER_ENV, str(ROOT), env_id, str(n_envs), json.dumps(env_kwargs)]
+    command = [sys.executable, "-c", _RSS_PER_ENV, env_id, str(n_envs), json.dumps(env_kwargs)]
     out = subprocess.run(command, capture_output=True, text=True, check=True, timeout=300)
     return float(out.stdout.strip().splitlines()[-1])
 
@@ -362,7 +363,7 @@ def machine() -> dict[str, Any]:
     except (OSError, StopIteration):
         cpu = platform.processor()
     try:
-        memory_gib = _meminfo_kib("MemTotal") / 2**20
+        memory_gib = _proc_kib("MemTotal", "/proc/meminfo") / 2**20
     except (OSError, KeyError):
         memory_gib = None
     return {
@@ -388,14 +389,6 @@ def _extra_versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             versions[name] = "not installed"
     return versions
-
-
-def _meminfo_kib(field: str) -> int:
-    with open("/proc/meminfo") as f:
-        for line in f:
-            if line.startswith(field + ":"):
-                return int(line.split()[1])
-    raise KeyError(field)
 
 
 # ------------------------------------------------------------------------------------------------ main

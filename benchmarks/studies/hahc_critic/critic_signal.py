@@ -8,7 +8,7 @@ beside the run's average performance. With a frozen critic (rate 0) the unreward
 
 Usage (the comparison in benchmarks/results/search/bitflip16-floor/critic_signal.md)::
 
-    python benchmarks/critic_signal.py --env sb3_hindsight/BitFlipping16-v0 --seed 0 \\
+    python benchmarks/studies/hahc_critic/critic_signal.py --env sb3_hindsight/BitFlipping16-v0 --seed 0 \\
         --out benchmarks/results/search/bitflip16-floor/critic_signal.md \\
         --setting "frozen: learning_rate=1e-4 critic_learning_rate=0" \\
         --setting "weighted 1e-6: learning_rate=1e-4 critic_learning_rate=1e-6" \\
@@ -16,7 +16,7 @@ Usage (the comparison in benchmarks/results/search/bitflip16-floor/critic_signal
         --setting "weighted 1e-5: learning_rate=1e-4 critic_learning_rate=1e-5"
 
 Every setting also gets ``--common`` (default: HAHC's Monte-Carlo critic with the probability floor, as the
-``HAHC_MC-floor`` rows of ``benchmarks/reproduce.sh``).
+``HAHC_MC-floor`` rows of the reproduction).
 """
 
 from __future__ import annotations
@@ -29,10 +29,13 @@ import numpy as np
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from sb3_hindsight.experiments.config import parse_hyperparams, resolve_run_config
-from sb3_hindsight.experiments.runner import train_into
+from sb3_hindsight.experiments.training import train_into
 
-from floor_policy import FLOOR_POLICY  # benchmarks/ is on sys.path when a script runs from it
-
+#: ``--hyperparams`` item of the ``-floor`` rows: the thesis's networks and init with the original HPG code's
+#: probability floor
+FLOOR_POLICY = (
+    "policy_kwargs=dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal', probability_floor=1e-12)"
+)
 SCALARS = ("rewarded_term", "unrewarded_term", "advantage", "explained_variance")
 
 

@@ -5,7 +5,7 @@ granularity (every player position, ~1 s) and at the env's 13-frame steps (~25 s
 same cells, prints the table in the form committed in ``ms_pacman.py`` and says whether it equals the committed
 one, plus the fewest env steps needed to reach every cell.
 
-Usage: ``python benchmarks/build_ms_pacman_cells.py [--fast]`` (``--fast``: skip the 13-frame search).
+Usage: ``python benchmarks/studies/ms_pacman_cells/build_ms_pacman_cells.py [--fast]`` (``--fast``: skip the 13-frame search).
 """
 
 from __future__ import annotations

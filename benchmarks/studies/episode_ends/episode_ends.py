@@ -1,15 +1,16 @@
 """The actor-critics' rules at episode ends against the thesis's, seed by seed (an analysis of finished runs, not a test).
 
-The runs of part ``episode_ends`` of ``benchmarks/reproduce.sh`` are labelled ``<row>-<variant>``: ``-bootstrap``
-(``bootstrap_cut_short=True``), ``-pursued`` (``include_pursued_goals=True``) or both. Each is paired with the runs
-of the thesis's rule (label ``<row>``, both options off) at the same rates, env, batch size and seed, found in the
-other folders (definitive or search). For every variant it prints the paired seeds' mean ± population std of both
-and the mean ± std of the per-seed difference, and how many seeds the variant wins.
+The runs of part ``episode_ends`` of the reproduction (``benchmarks/cells.yml``) are labelled ``<row>-<variant>``:
+``-bootstrap`` (``bootstrap_cut_short=True``), ``-pursued`` (``include_pursued_goals=True``) or both. Each is paired
+with the runs of the thesis's rule (label ``<row>``, both options off) at the same rates, env, batch size and seed,
+found in the other folders (definitive or search). For every variant it prints the paired seeds' mean ± population
+std of both and the mean ± std of the per-seed difference, and how many seeds the variant wins.
 
 Usage::
 
-    python benchmarks/episode_ends.py benchmarks/results/episode_ends/bitflipping8 benchmarks/results/definitive/bitflip8 \\
-        --env sb3_hindsight/BitFlipping8-v0 --out benchmarks/results/episode_ends/bitflipping8/paired.md
+    python benchmarks/studies/episode_ends/episode_ends.py benchmarks/results/episode_ends/bitflipping8 \\
+        benchmarks/results/definitive/bitflip8 --env sb3_hindsight/BitFlipping8-v0 \\
+        --out benchmarks/results/episode_ends/bitflipping8/paired.md
 """
 
 from __future__ import annotations
@@ -91,7 +92,7 @@ def main() -> None:
     ends = [r for r in load_runs(args.ends) if r.env_id == args.env]
     rules = [r for folder in args.rules for r in load_runs(folder) if r.env_id == args.env]
     lines = [
-        f"`python benchmarks/episode_ends.py {args.ends} {' '.join(args.rules)} --env {args.env}`",
+        f"`python benchmarks/studies/episode_ends/episode_ends.py {args.ends} {' '.join(args.rules)} --env {args.env}`",
         "",
         "Average performance, paired by seed with the thesis's rule at the same rates; difference = variant − rule.",
         "",

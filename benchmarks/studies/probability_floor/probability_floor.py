@@ -15,8 +15,8 @@ keeps pushing it down and the surrogate diverges. Prints the means over tenths o
 
 Usage::
 
-    python benchmarks/probability_floor.py --env sb3_hindsight/EmptyRoom-v0 --n-batches 2200 --seed 0 \\
-        --learning-rate 1e-3 --baseline-learning-rate 1e-5 --out benchmarks/results/probability_floor
+    python benchmarks/studies/probability_floor/probability_floor.py --env sb3_hindsight/EmptyRoom-v0 --n-batches 2200 \\
+        --seed 0 --learning-rate 1e-3 --baseline-learning-rate 1e-5 --out benchmarks/results/probability_floor
 """
 
 from __future__ import annotations
@@ -31,8 +31,8 @@ import torch as th
 from sb3_hindsight import HPG
 from sb3_hindsight.common import hindsight
 from sb3_hindsight.common.episode_buffer import HindsightData
+from sb3_hindsight.common.metadata import run_metadata, to_json
 from sb3_hindsight.evaluation import StopTrainingAfterNBatches
-from sb3_hindsight.experiments.metadata import run_metadata, to_json
 
 RULED_OUT = math.log(1e-12)
 
