@@ -444,3 +444,27 @@ parts:
       - {env: sb3_hindsight/EmptyRoom-v0, runs: 10}
       - {env: sb3_hindsight/FourRooms-v0, runs: 4}
       - {env: sb3_hindsight/BitFlipping16-v0, runs: 2}
+
+  # Beyond the thesis: HPG's defaults (docs/guide/struggles.rst) on the thesis's tasks at batch size 4, at its budgets
+  # in episodes, seeds 3-9, the README's "HPG defaults" column (benchmarks/studies/random_starts/thesis_pairs.py pairs
+  # them by seed with the definitive HPG rows).
+  hpg_defaults:
+    defaults:
+      algo: hpg
+      folder: benchmarks/results/hpg_defaults
+      label: HPG defaults
+      seed: 3
+      runs: 7
+      batch_size: 4
+      hyperparams:
+        policy_kwargs: "dict(net_arch=[256, 256], activation_fn=nn.ReLU, weight_init='default', relative_goal=True, raw_goal=False)"
+        learning_rate: 3e-4
+        baseline: false
+        max_active_goals: 8
+        pursued_goal_weight: 1.0
+        gamma: 0.9
+    cells:
+      - {env: sb3_hindsight/BitFlipping8-v0, n_batches: 1000, eval_freq: 10}
+      - {env: sb3_hindsight/BitFlipping16-v0, n_batches: 7500, eval_freq: 75}
+      - {env: sb3_hindsight/EmptyRoom-v0, n_batches: 1100, eval_freq: 11}
+      - {env: sb3_hindsight/FourRooms-v0, n_batches: 5000, eval_freq: 50}

@@ -1,5 +1,5 @@
 """
-Reference row "what users pick today": SB3's DQN with ``HerReplayBuffer`` under the thesis protocol (issue 7, item 5).
+Reference row "what users pick today": SB3's DQN with ``HerReplayBuffer`` under the thesis protocol.
 
 Training uses a stock SB3 ``DQN("MultiInputPolicy", ..., replay_buffer_class=HerReplayBuffer)`` with
 ``goal_selection_strategy="future"`` and ``n_sampled_goal=4``, on our goal env wrapped by

@@ -50,7 +50,8 @@ ENVS = {
     "bit flipping 16": "sb3_hindsight/BitFlipping16-v0",
     "four rooms": "sb3_hindsight/FourRooms-v0",
 }
-# The original TensorFlow implementation on this machine (issue 4), batch size 2, seconds per batch.
+# The original TensorFlow implementation, measured on this machine when the package was first benchmarked, batch size 2,
+# seconds per batch.
 ORIGINAL_SECONDS_PER_BATCH = {"bit flipping 8": 0.034, "bit flipping 16": 0.073, "four rooms": 0.118}
 ORIGINAL_EVAL_SECONDS = 0.8
 

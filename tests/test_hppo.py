@@ -202,7 +202,14 @@ def test_logs_trust_region_statistics(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{}, {"baseline": False}, {"goal_selection": "rare", "n_batch_goals": 3}, {"value_replay": 2}]
+    "kwargs",
+    [
+        {},
+        {"baseline": False},
+        {"goal_selection": "rare", "n_batch_goals": 3},
+        {"value_replay": 2},
+        {"exploration_epsilon": 0.3},
+    ],
 )
 def test_resumed_training_repeats_uninterrupted_run(kwargs, tmp_path):
     def make():
@@ -235,6 +242,8 @@ def test_resumed_training_repeats_uninterrupted_run(kwargs, tmp_path):
         ({"goal_selection": "rarest"}, "goal_selection"),
         ({"value_replay": -1}, "value_replay"),
         ({"value_replay": 2, "baseline": False}, "baseline=True"),
+        ({"exploration_epsilon": 1.0}, "exploration_epsilon"),
+        ({"exploration_epsilon": -0.1}, "exploration_epsilon"),
     ],
 )
 def test_bad_settings_are_refused(kwargs, message):
@@ -265,3 +274,57 @@ def test_value_replay_targets_of_an_unchanged_policy_are_the_batch_own():
 
 def test_registered_as_an_algorithm():
     assert ALGOS["hppo"] is HPPO
+
+
+# --------------------------------------------------------------------------------------------------------------
+# epsilon-exploration: a behaviour policy other than the policy, corrected by the weights
+# --------------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("epsilon", [0.0, 0.1, 0.9])
+def test_epsilon_mixture_log_probs_match_the_mixture(epsilon):
+    log_probs = th.log_softmax(th.randn(5, 7, generator=th.Generator().manual_seed(0), dtype=th.float64), -1)
+    got = hindsight.epsilon_mixture_log_probs(log_probs, epsilon, 7)
+    expected = [[np.log((1 - epsilon) * np.exp(float(lp)) + epsilon / 7) for lp in row] for row in log_probs]
+    np.testing.assert_allclose(got.numpy(), expected, rtol=1e-12)
+    if epsilon == 0.0:
+        assert th.equal(got, log_probs)
+
+
+def test_exploring_behaviour_samples_the_mixture():
+    model = HPPO("MultiInputPolicy", BITS8, seed=0, device="cpu", policy_kwargs=SMALL, exploration_epsilon=0.4)
+    with th.no_grad():
+        model.policy.actor.head[-1].bias.copy_(th.tensor([4.0, 0, 0, 0, 0, 0, 0, -4.0]))
+    obs = model.env.reset()
+    many = {key: np.repeat(value[:1], 40000, axis=0) for key, value in obs.items()}
+    counts = np.bincount(model._behaviour_sampler()(many), minlength=8) / 40000
+    with th.no_grad():
+        probs = th.softmax(model.policy.logits({k: th.as_tensor(v[:1]) for k, v in obs.items()}), -1)[0].numpy()
+    np.testing.assert_allclose(counts, 0.6 * probs + 0.4 / 8, atol=0.01)
+
+
+def test_exploring_weights_are_ratios_against_the_behaviour():
+    """Each (episode, goal, step) weight from the equations: per-decision ratios of pi_old(g) over mu, the hindsight
+    goals' normalised over the episodes, the pursued goals' not (times the pursued share)."""
+    epsilon = 0.3
+    model = HPPO("MultiInputPolicy", BITS8, seed=5, device="cpu", policy_kwargs=SMALL, exploration_epsilon=epsilon)
+    data = batch_of(model)
+    rollout = model.rollout_tensors(data)
+    n_goals, (n_episodes, n_columns, n_steps) = data.goals.shape[0], rollout["alive"].shape
+    old, mask = rollout["old_log_probs"].double().numpy(), data.action_mask.numpy()
+    mu = np.log((1 - epsilon) * np.exp(old[:, n_goals]) + epsilon / 8)
+    expected = np.zeros((n_episodes, n_columns, n_steps))
+    for g in range(n_columns):
+        for t_ in range(n_steps):
+            rho = [
+                np.exp(sum(old[i, g, k] - mu[i, k] for k in range(t_ + 1))) if mask[i, t_] else 0.0 for i in range(n_episodes)
+            ]
+            for i in range(n_episodes):
+                if g < n_goals:
+                    expected[i, g, t_] = rho[i] / sum(rho) if sum(rho) > 0 else 0.0
+                else:
+                    expected[i, g, t_] = model.pursued_goal_weight * max(n_goals, 1) * rho[i]
+    np.testing.assert_allclose(rollout["weights"].numpy(), expected, rtol=1e-4, atol=1e-7)
+    th.testing.assert_close(
+        rollout["behaviour"], hindsight.epsilon_mixture_log_probs(rollout["old_log_probs"][:, n_goals], epsilon, 8)
+    )
+    assert float(rollout["weights"][:, n_goals:].max()) > 1.0  # the pursued goals are off-policy now
+

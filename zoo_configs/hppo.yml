@@ -27,6 +27,7 @@ common: &common
   pursued_goal_weight: 1.0
   importance_weights: true
   value_replay: 0
+  exploration_epsilon: 0.0
   reward_offset: auto
 
 sb3_hindsight/BitFlipping8-v0:

@@ -6,7 +6,7 @@ import io
 import math
 import pathlib
 import warnings
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -291,7 +291,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         if self._n_batches is not None and self._n_updates >= self._n_batches:
             return False  # the batch budget is spent: stop before stepping the env again
         callback.on_rollout_start()
-        sample_actions = self.policy.action_sampler()  # puts a torch-sampling policy in evaluation mode
+        sample_actions = self._behaviour_sampler()
         while not rollout_buffer.full:
             actions = sample_actions(self._last_obs)  # type: ignore[arg-type]
             new_obs, rewards, dones, infos = env.step(actions)
@@ -305,6 +305,10 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         callback.update_locals(locals())
         callback.on_rollout_end()
         return True
+
+    def _behaviour_sampler(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
+        """The policy that collects the batches, from raw VecEnv observations to actions: the current policy here."""
+        return self.policy.action_sampler()  # puts a torch-sampling policy in evaluation mode
 
     # ---------------------------------------------------------------- training
     def prepare_batch(self) -> HindsightData:

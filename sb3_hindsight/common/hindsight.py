@@ -18,6 +18,8 @@ per-decision importance weight of that reward is the ratio product over ``a_0 ..
 
 from __future__ import annotations
 
+import math
+
 import torch as th
 
 
@@ -534,6 +536,20 @@ def clipped_surrogate_loss(
     advantages = advantages.detach()
     surrogate = th.min(ratio * advantages, ratio.clamp(1.0 - clip_range, 1.0 + clip_range) * advantages)
     return -th.where(mask, surrogate, 0.0).sum() * scale
+
+
+def epsilon_mixture_log_probs(log_probs: th.Tensor, epsilon: float, n_actions: int) -> th.Tensor:
+    """
+    ``log mu(a | s)`` of the behaviour policy ``mu = (1 - epsilon) pi + epsilon / n_actions``, which takes a uniformly
+    random action with probability ``epsilon`` and else samples ``pi``.
+
+    :param log_probs: any shape, ``log pi(a | s)`` of the actions taken.
+    :param epsilon: in ``[0, 1)``; 0 gives ``log_probs`` back exactly.
+    :param n_actions: number of actions.
+    :return: same shape.
+    """
+    log_uniform = math.log(epsilon / n_actions) if epsilon > 0 else -math.inf
+    return th.logaddexp(log_probs + math.log1p(-epsilon), log_probs.new_full((), log_uniform))
 
 
 def approx_kl(log_probs: th.Tensor, old_log_probs: th.Tensor, mask: th.Tensor) -> th.Tensor:

@@ -236,6 +236,7 @@ IMPLICIT_HYPERPARAMS: dict[str, Any] = {
     "pursued_goal_weight": 0.0,
     "gamma": 1.0,
     "value_replay": 0,
+    "exploration_epsilon": 0.0,
 }
 #: The same for the policy's keyword arguments (``policy_kwargs``).
 IMPLICIT_POLICY_KWARGS: dict[str, Any] = {

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -82,6 +83,9 @@ class HPPO(HindsightAlgorithm):
     :param value_replay: after each batch's epochs, the value also takes one step on each of this many earlier
         batches (their goal columns as relabelled then), on V-trace targets of the current policy from the stored
         log-probabilities of the policy that collected them; the policy stays on-policy. 0: the current batch only.
+    :param exploration_epsilon: the batches are collected by ``mu = (1 - epsilon) pi + epsilon / n_actions``: a
+        uniformly random action with this probability (per step, as DQN's epsilon-greedy). Every goal's weights,
+        the pursued goals' included, are then ratios against ``mu``, so the estimate stays the one of ``pi``.
     :param kwargs: the rest of :class:`~sb3_hindsight.common.base.HindsightAlgorithm`'s parameters.
     """
 
@@ -108,6 +112,7 @@ class HPPO(HindsightAlgorithm):
         pursued_goal_weight: float = 1.0,
         importance_weights: bool = True,
         value_replay: int = 0,
+        exploration_epsilon: float = 0.0,
         **kwargs: Any,
     ) -> None:
         if int(value_replay) != value_replay or value_replay < 0:
@@ -116,6 +121,8 @@ class HPPO(HindsightAlgorithm):
             raise ValueError("value_replay needs a value to train: set baseline=True.")
         if n_batch_goals is not None and (int(n_batch_goals) != n_batch_goals or n_batch_goals < 1):
             raise ValueError(f"n_batch_goals must be None or a positive integer, got {n_batch_goals}.")
+        if not 0.0 <= exploration_epsilon < 1.0:
+            raise ValueError(f"exploration_epsilon must be in [0, 1), got {exploration_epsilon}.")
         if goal_selection not in GOAL_SELECTIONS:
             raise ValueError(f"Unknown goal_selection {goal_selection!r}: use one of {GOAL_SELECTIONS}.")
         for name, value in (("n_epochs", n_epochs), ("n_minibatches", n_minibatches)):
@@ -144,6 +151,7 @@ class HPPO(HindsightAlgorithm):
         self._goal_counts: dict[str, int] = {}
         self.importance_weights = importance_weights
         self.value_replay = int(value_replay)
+        self.exploration_epsilon = float(exploration_epsilon)
         self._value_replay: deque[tuple[HindsightData, th.Tensor]] = deque(maxlen=max(self.value_replay, 1))
         super().__init__(
             policy,
@@ -172,6 +180,20 @@ class HPPO(HindsightAlgorithm):
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "clip_range_schedule"]
+
+    def _behaviour_sampler(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
+        sample = super()._behaviour_sampler()
+        epsilon, n_actions = self.exploration_epsilon, int(self.action_space.n)  # type: ignore[attr-defined]
+        if epsilon == 0.0:
+            return sample
+
+        def explore(obs: dict[str, np.ndarray]) -> np.ndarray:
+            actions = sample(obs)
+            # torch's generator, as the policy's own draws: seeding and saved RNG states cover these too
+            uniform = th.rand(len(actions)).numpy() < epsilon
+            return np.where(uniform, th.randint(n_actions, (len(actions),)).numpy(), actions)
+
+        return explore
 
     # ----------------------------------------------------------------- pieces
     def _select_goals(self, batch: EpisodeBatch, goals: np.ndarray) -> np.ndarray:
@@ -227,19 +249,26 @@ class HPPO(HindsightAlgorithm):
         goals ``[E, G + 1, D]`` and the values ``[E, G + 1, T + 1]`` (column ``G`` is each episode's pursued goal).
 
         :param data: the relabelled batch.
-        :return: ``goals``, ``alive``, ``old_log_probs``, ``weights``, ``advantages``, ``values`` (0 without a
-            baseline) and, with a baseline, ``targets``.
+        :return: ``goals``, ``alive``, ``old_log_probs``, ``behaviour`` (``[E, T]`` ``log mu(a_t | s_t, g_i)`` of the
+            policy that collected the batch), ``weights``, ``advantages``, ``values`` (0 without a baseline) and, with a
+            baseline, ``targets``.
         """
         n_goals = data.goals.shape[0]
         goals, _, alive, _ = self.goal_columns(data)
         with th.no_grad():
             old_log_probs = self.policy.goal_log_probs(data.states, goals, data.actions, data.action_mask)
-            behaviour = old_log_probs[:, n_goals]
+            behaviour = hindsight.epsilon_mixture_log_probs(
+                old_log_probs[:, n_goals], self.exploration_epsilon, int(self.action_space.n)  # type: ignore[attr-defined]
+            )
             hindsight_weights = hindsight.hindsight_weights(
                 old_log_probs[:, :n_goals], behaviour, data.action_mask, importance_weights=self.importance_weights
             )
-            pursued_weights = self.pursued_goal_weight * max(n_goals, 1) * alive[:, n_goals:].to(hindsight_weights.dtype)
-            weights = th.cat([hindsight_weights, pursued_weights], dim=1)
+            # the pursued goals' per-decision ratios against the behaviour, unnormalised as in HPG's on-policy term:
+            # exactly 1 where the policy itself collected the batch (epsilon = 0)
+            pursued_weights = hindsight.hindsight_weights(
+                old_log_probs[:, n_goals:], behaviour, data.action_mask, False, importance_weights=self.importance_weights
+            )
+            weights = th.cat([hindsight_weights, self.pursued_goal_weight * max(n_goals, 1) * pursued_weights], dim=1)
             if self.baseline:
                 values = self.policy.critic_values(data.observations, goals)[..., 0]
             else:
@@ -253,6 +282,7 @@ class HPPO(HindsightAlgorithm):
             "goals": goals,
             "alive": alive,
             "old_log_probs": old_log_probs,
+            "behaviour": behaviour,
             "weights": weights,
             "advantages": advantages,
             "values": values,
@@ -344,7 +374,7 @@ class HPPO(HindsightAlgorithm):
             replay_losses = self._replay_value_steps()
             if replay_losses:
                 stats["replay_value_loss"] = replay_losses
-            self._value_replay.append((data, rollout["old_log_probs"][:, n_columns - 1]))
+            self._value_replay.append((data, rollout["behaviour"]))
         logged = {key: float(np.mean(values)) for key, values in stats.items() if values}
         logged["n_epochs"] = float(epochs_begun)
         n_goals = n_columns - 1
