@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch as th
 
-from sb3_hindsight import HPG
+from sb3_hindsight import HPG, HPPO
 from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.experiments.config import resolve_run_config
 from sb3_hindsight.experiments.training import build_model, run_single
@@ -103,3 +103,16 @@ def test_random_starts_dqn_her_is_the_reference_rows():
     desired[:2] = achieved[:2]
     for env in envs[1:]:
         np.testing.assert_array_equal(envs[0].compute_reward(achieved, desired, {}), env.compute_reward(achieved, desired, {}))
+
+
+def test_far_goal_weights_split_each_goal_weight_over_the_goal_groups(tmp_path):
+    script = load_benchmark_script("studies/hppo/far_goal_weights.py")
+    env = make_goal_vec_env(script.ENV_ID, n_envs=1, seed=0)
+    model = HPPO("MultiInputPolicy", env, seed=0, batch_size=4, policy_kwargs={"net_arch": [16]}).learn(200)
+    model.save(tmp_path / "model.zip")
+    shares = script.weight_shares(tmp_path / "model.zip", episodes=12, seed=0)
+    assert set(shares) == {"same room", "adjacent room", "far room", "door"}
+    assert sum(row["weight_share"] for row in shares.values()) == pytest.approx(1.0)
+    for row in shares.values():
+        assert 0.0 <= row["weight_share_of_reaching_pairs"] <= row["weight_share"] + 1e-12 and 0.0 <= row["reached"] <= 1.0
+    assert shares["same room"]["reached"] > 0  # an episode reaches the goals it passes through
