@@ -327,4 +327,3 @@ def test_exploring_weights_are_ratios_against_the_behaviour():
         rollout["behaviour"], hindsight.epsilon_mixture_log_probs(rollout["old_log_probs"][:, n_goals], epsilon, 8)
     )
     assert float(rollout["weights"][:, n_goals:].max()) > 1.0  # the pursued goals are off-policy now
-
