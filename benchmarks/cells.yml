@@ -436,14 +436,14 @@ parts:
       - {folder: benchmarks/results/episode_ends/fourrooms, algo: hahc, env: sb3_hindsight/FourRooms-v0, label: HAHC_MC-bootstrap-pursued, seed: 0, runs: 3, hyperparams: {critic: mc, learning_rate: 5e-4, critic_learning_rate: 1e-7, bootstrap_cut_short: true, include_pursued_goals: true}}
 
   # Beyond the thesis: HPPO (zoo_configs/hppo.yml) on the thesis's tasks at its budgets in episodes, the README's
-  # HPPO column (benchmarks/studies/hppo/README.md). Bit flipping 16 has fewer seeds so far (CPU time).
+  # HPPO column (benchmarks/studies/hppo/README.md).
   hppo_thesis:
     defaults: {algo: hppo, folder: benchmarks/results/hppo/thesis, label: HPPO}
     cells:
       - {env: sb3_hindsight/BitFlipping8-v0, runs: 10}
       - {env: sb3_hindsight/EmptyRoom-v0, runs: 10}
       - {env: sb3_hindsight/FourRooms-v0, runs: 10}
-      - {env: sb3_hindsight/BitFlipping16-v0, runs: 4}
+      - {env: sb3_hindsight/BitFlipping16-v0, runs: 8}
 
   # Beyond the thesis: HPG's defaults (docs/guide/struggles.rst) on the thesis's tasks at batch size 4, at its budgets
   # in episodes, seeds 3-9, the README's "HPG defaults" column (benchmarks/studies/random_starts/thesis_pairs.py pairs
