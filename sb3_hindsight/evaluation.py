@@ -80,7 +80,7 @@ def evaluate_greedy(
             returns[active] += rewards[active]
             lengths[active] += 1
             for i in np.flatnonzero(dones & active):
-                successes[i] = bool(infos[i].get("is_success", False))
+                successes[i] = bool(infos[i].get("is_success", infos[i].get("success", False)))  # PointMaze: "success"
             finished |= dones
     return returns, lengths, successes
 

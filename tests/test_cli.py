@@ -229,10 +229,11 @@ def test_hppo_config_has_the_thesis_budgets_in_episodes():
     """HPPO's batches are larger than the thesis's: its entries keep the thesis's episodes (batch size 2's budget)."""
     thesis = load_config_file(default_config_dir() / "hpg.yml")
     for env_id, entry in load_config_file(default_config_dir() / "hppo.yml").items():
-        if env_id == "common":
+        if env_id in ("common", "continuous"):  # the anchors the entries build on
             continue
         assert entry["n_batches"] * entry["batch_size"] == thesis[env_id]["n_batches"] * thesis[env_id]["batch_size"]
-        assert entry["n_batches"] == 100 * entry["eval_freq"]
+        if env_id.startswith("sb3_hindsight/") and "Continuous" not in env_id:  # the thesis's tasks: 101 evaluations
+            assert entry["n_batches"] == 100 * entry["eval_freq"]
 
 
 def test_zoo_entry_point(tmp_path):

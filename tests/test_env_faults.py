@@ -91,7 +91,7 @@ def test_bad_data_stops_training_before_the_update_in_one_sentence(algo, fault, 
 @pytest.mark.parametrize("algo", [HPG, HAHC])
 def test_a_compute_reward_that_is_not_vectorised_is_refused_up_front(algo):
     model = make(algo, "scalar_reward")
-    with pytest.raises(ValueError, match=r"^compute_reward of the env FaultyGoalEnv returned shape \(\) for a batch of 3"):
+    with pytest.raises(ValueError, match=r"^compute_reward of the env FaultyGoalEnv does not return one value per row"):
         model.learn(3000)
     assert model._n_updates == 0 and model.num_timesteps == 0
 

@@ -115,7 +115,7 @@ def test_the_numpy_actor_equals_the_torch_actor_on_multibinary_observations(rela
     assert obs["observation"].dtype != np.float32
     with th.no_grad():
         expected = model.policy.logits({key: th.as_tensor(value) for key, value in obs.items()}).numpy()
-    np.testing.assert_allclose(model.policy._mirror.logits(obs), expected, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(model.policy._mirror.outputs(obs), expected, rtol=1e-5, atol=1e-6)
 
 
 def test_the_relative_goal_input_is_the_goal_its_difference_from_the_achieved_goal_and_its_magnitude():

@@ -257,8 +257,6 @@ def test_bad_input_errors():
         HPG("MultiInputPolicy", DummyVecEnv([NoComputeReward]), device="cpu")
     with pytest.raises(ValueError, match="same shape"):
         HPG("MultiInputPolicy", DummyVecEnv([lambda: WithComputeReward(goal_shape=(3,))]), device="cpu")
-    with pytest.raises(ValueError, match="Discrete action space"):
-        HPG("MultiInputPolicy", DummyVecEnv([lambda: SB3BitFlippingEnv(n_bits=4, continuous=True)]), device="cpu")
     with pytest.raises(ValueError, match="max_active_goals"):
         HPG("MultiInputPolicy", BITS8, max_active_goals=0, device="cpu")
     with pytest.raises(ValueError, match="batch_size"):

@@ -89,12 +89,12 @@ def test_numpy_mirror_matches_torch_logits_and_follows_updates():
     assert mirror is not None
     with th.no_grad():
         expected = policy.logits(obs_as_tensor(obs, policy.device)).numpy()
-    np.testing.assert_allclose(mirror.logits(obs), expected, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(mirror.outputs(obs), expected, rtol=1e-5, atol=1e-6)
     with th.no_grad():  # an in-place parameter change is seen by the mirror (it holds views)
         for parameter in policy.actor.parameters():
             parameter.add_(0.1)
         expected = policy.logits(obs_as_tensor(obs, policy.device)).numpy()
-    np.testing.assert_allclose(mirror.logits(obs), expected, rtol=1e-5, atol=1e-5)
+    np.testing.assert_allclose(mirror.outputs(obs), expected, rtol=1e-5, atol=1e-5)
 
 
 @pytest.mark.parametrize("use_mirror", [True, False])
@@ -189,7 +189,7 @@ def test_the_numpy_actor_equals_the_torch_actor_on_every_space_it_serves(space, 
     obs = {key: np.stack([obs_space[key].sample() for _ in range(8)]) for key in obs_space.spaces}
     with th.no_grad():
         expected = policy.logits(obs_as_tensor(obs, policy.device)).numpy()
-    np.testing.assert_allclose(policy._mirror.logits(obs), expected, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(policy._mirror.outputs(obs), expected, rtol=1e-5, atol=1e-6)
 
 
 @pytest.mark.parametrize("space", NOT_SERVED, ids=str)

@@ -47,7 +47,7 @@ def test_shipped_entries_state_every_hyperparameter():
         allowed = model_arguments(ALGOS[path.stem])
         assert allowed is not None
         for key, entry in load_config_file(path).items():
-            if key == "common":  # the anchor the entries merge
+            if key in ("common", "continuous"):  # the anchors the entries merge
                 continue
             missing = allowed - set(entry) - unused_arguments(path.stem, entry)
             assert not missing, f"{path.name} entry {key} leaves {sorted(missing)} to the class defaults"

@@ -27,7 +27,8 @@ common: &common
   policy_kwargs: >-
     dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   n_eval_episodes: 256
   learning_rate: !!float 5e-4
   baseline: false
@@ -107,7 +108,8 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   policy_kwargs: >-
     dict(net_arch=[], weight_init='glorot',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400
@@ -128,7 +130,8 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   policy_kwargs: >-
     dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400

@@ -36,7 +36,8 @@ common: &common
   policy_kwargs: >-
     dict(net_arch=[256, 256], activation_fn=nn.Tanh, weight_init='truncated_normal',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   n_eval_episodes: 256
   learning_rate: !!float 1e-3
   baseline: false
@@ -118,7 +119,8 @@ sb3_hindsight/MsPacmanGoal-v0: &mspacman
   policy_kwargs: >-
     dict(net_arch=[], weight_init='glorot',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400
@@ -145,7 +147,8 @@ sb3_hindsight/FetchPushDiscrete-v0: &fetchpush
   policy_kwargs: >-
     dict(net_arch=[256, 256, 256], activation_fn=nn.Tanh, weight_init='glorot',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=False, raw_goal=True,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   batch_size: 2
   n_batches: 40000
   eval_freq: 400
@@ -166,3 +169,34 @@ sb3_hindsight/FetchPushDiscrete-v0-bs16:
   n_batches: 12500
   eval_freq: 125
   max_active_goals: 3
+
+# --- Continuous actions (gymnasium-robotics, SB3's continuous BitFlippingEnv): Gaussian policies --------------------
+# Budgets are env steps (the benchmark benchmarks/studies/continuous/goal_reach.py trains to its --eval-at counts);
+# n_batches here is the CLI's, at the same steps. Settings: benchmarks/studies/continuous/README.md.
+continuous: &continuous
+  <<: *common
+  policy_kwargs: >-
+    dict(net_arch=[256, 256], activation_fn=nn.ReLU, weight_init='default', init_std=0.01, critic_init_std=None,
+    time_scale=1.0, relative_goal=True, raw_goal=False, probability_floor=0.0, log_std_init=0.0,
+    state_dependent_std=False, squash_output=False, normalize_observations=True)
+  n_eval_episodes: 100
+  learning_rate: !!float 3e-4
+  batch_size: 4
+  max_active_goals: 4
+  pursued_goal_weight: 1.0
+  gamma: 0.9
+
+FetchReach-v4:
+  <<: *continuous
+  n_batches: 100
+  eval_freq: 5
+
+PointMaze_UMaze-v3:
+  <<: *continuous
+  n_batches: 42
+  eval_freq: 2
+
+sb3_hindsight/SB3BitFlippingContinuous-v0:
+  <<: *continuous
+  n_batches: 625
+  eval_freq: 25

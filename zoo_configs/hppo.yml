@@ -7,7 +7,8 @@ common: &common
   policy_kwargs: >-
     dict(net_arch=[256, 256], activation_fn=nn.ReLU, weight_init='default',
     init_std=0.01, critic_init_std=None, time_scale=1.0, relative_goal=True, raw_goal=False,
-    probability_floor=0.0)
+    probability_floor=0.0, log_std_init=0.0, state_dependent_std=False, squash_output=False,
+    normalize_observations=False)
   n_eval_episodes: 256
   learning_rate: !!float 3e-4
   n_epochs: 4
@@ -53,3 +54,32 @@ sb3_hindsight/FourRooms-v0:
   batch_size: 20
   n_batches: 1000
   eval_freq: 10
+
+# --- Continuous actions (gymnasium-robotics, SB3's continuous BitFlippingEnv): Gaussian policies --------------------
+# Budgets are env steps (benchmarks/studies/continuous/goal_reach.py trains to its --eval-at counts); n_batches is the
+# CLI's at the same steps. Settings: benchmarks/studies/continuous/README.md.
+continuous: &continuous
+  <<: *common
+  policy_kwargs: >-
+    dict(net_arch=[256, 256], activation_fn=nn.ReLU, weight_init='default', init_std=0.01, critic_init_std=None,
+    time_scale=1.0, relative_goal=True, raw_goal=False, probability_floor=0.0, log_std_init=0.0,
+    state_dependent_std=False, squash_output=False, normalize_observations=True)
+  n_eval_episodes: 100
+  batch_size: 4
+  max_active_goals: 4
+
+FetchReach-v4:
+  <<: *continuous
+  n_batches: 100
+  eval_freq: 5
+
+PointMaze_UMaze-v3:
+  <<: *continuous
+  batch_size: 2
+  n_batches: 84
+  eval_freq: 4
+
+sb3_hindsight/SB3BitFlippingContinuous-v0:
+  <<: *continuous
+  n_batches: 625
+  eval_freq: 25

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import torch as th
+from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import explained_variance
 
@@ -238,6 +239,13 @@ class ActorCritic(HindsightAlgorithm):
             **kwargs,
         )
 
+    def _check_action_space(self, action_space: spaces.Space) -> None:
+        if isinstance(action_space, spaces.Box) and self.critic_classes[self.critic].output == "q":
+            raise ValueError(
+                f"critic={self.critic!r} needs a Discrete action space: its Q(s, a, g) has one output per action and its "
+                "targets sum over the actions; use critic='mc' for a Box action space."
+            )
+
     def _make_critic(self) -> Critic:
         """The critic of the ``critic`` option, with the options of its kind."""
         return self.critic_classes[self.critic]()
@@ -356,4 +364,5 @@ class ActorCritic(HindsightAlgorithm):
         stats["rewarded_term"] = float(terms.detach()[rewarded].sum())
         stats["unrewarded_term"] = float(terms.detach()[~rewarded].sum())
         stats["effective_sample_size"] = float(hindsight.effective_sample_size(weights, data.action_mask))
+        stats.update(self.weight_statistics(log_probs, original_log_probs, weights, data))
         return stats

@@ -32,10 +32,18 @@ from sb3_hindsight.common.episode_buffer import (
     failure_reward,
     goal_env_method,
     hindsight_goals,
+    is_vectorised,
     relabel,
+    row_by_row,
     to_torch,
 )
-from sb3_hindsight.common.policies import CnnPolicy, GoalConditionedPolicy, MlpPolicy, MultiInputPolicy
+from sb3_hindsight.common.policies import (
+    CnnPolicy,
+    GoalConditionedPolicy,
+    MlpPolicy,
+    MultiInputPolicy,
+    check_action_space,
+)
 from sb3_hindsight.evaluation import BatchProgressBarCallback
 
 SelfHindsightAlgorithm = TypeVar("SelfHindsightAlgorithm", bound="HindsightAlgorithm")
@@ -148,18 +156,17 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self.max_active_goals = max_active_goals
         self.critic_learning_rate = critic_learning_rate
         self.reward_offset = reward_offset
-        # The class's policy defaults go into the saved policy_kwargs, so a loaded model keeps the ones it trained with.
-        policy_kwargs = {**self._default_policy_kwargs(policy_kwargs or {}), **(policy_kwargs or {})}
         if isinstance(policy, str) and policy in self.policy_aliases:
             # SB3 refuses alias strings other than "MultiInputPolicy" for Dict spaces; ours all take Dict spaces.
             policy = self.policy_aliases[policy]
         env = _make_env(env, n_envs, seed)
         action_space = getattr(env, "action_space", None)
-        if action_space is not None and not isinstance(action_space, spaces.Discrete):
-            raise ValueError(
-                f"{type(self).__name__} needs a Discrete action space (its estimators use log pi(a | s, g) of a softmax "
-                f"policy, as the thesis), got {action_space}: discretise the actions, as FetchPushDiscrete-v0 does."
-            )
+        if action_space is not None:
+            check_action_space(action_space, type(self).__name__)
+            self._check_action_space(action_space)
+        # The class's policy defaults go into the saved policy_kwargs, so a loaded model keeps the ones it trained with.
+        continuous = isinstance(action_space, spaces.Box)
+        policy_kwargs = {**self._default_policy_kwargs(policy_kwargs or {}, continuous), **(policy_kwargs or {})}
         super().__init__(
             policy,  # type: ignore[arg-type]  # a GoalConditionedPolicy, not an ActorCriticPolicy
             env,
@@ -179,7 +186,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             seed=seed,
             device=device,
             _init_setup_model=False,
-            supported_action_spaces=(spaces.Discrete,),
+            supported_action_spaces=(spaces.Discrete, spaces.Box),
         )
         if _init_setup_model:
             self._setup_model()
@@ -189,13 +196,20 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         """``None``, ``"value"`` or ``"q"``: the critic the policy must carry."""
         return None
 
-    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+    def _check_action_space(self, action_space: spaces.Space) -> None:
+        """Raise a one-sentence error for an action space (Discrete or bounded Box) that this algorithm's options refuse."""
+
+    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any], continuous: bool) -> dict[str, Any]:
         """
         The class's own defaults of the policy's keyword arguments, where they differ from the policy's.
 
         :param policy_kwargs: what the user passed (a default may depend on it).
+        :param continuous: the action space is a Box (a Gaussian policy, which normalises its observations by default,
+            as continuous control needs: their scales differ by orders of magnitude).
         :return: keyword arguments that ``policy_kwargs`` overrides.
         """
+        if continuous:
+            return {"normalize_observations": True}
         return {"probability_floor": self._default_probability_floor()}
 
     def _default_probability_floor(self) -> float:
@@ -216,7 +230,7 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             self.observation_space, self.action_space, self.lr_schedule, **policy_kwargs
         )
         self.policy = self.policy.to(self.device)
-        self.rollout_buffer = EpisodeBuffer(self.batch_size, self.observation_space, self.n_envs)  # type: ignore[arg-type]
+        self.rollout_buffer = self._make_buffer()
         if self.env is not None:
             self._bind_goal_env(self.env)
 
@@ -232,7 +246,12 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         super().set_env(env, force_reset)
         self._bind_goal_env(self.env)  # type: ignore[arg-type]
         if force_reset:
-            self.rollout_buffer = EpisodeBuffer(self.batch_size, self.observation_space, self.n_envs)  # type: ignore[arg-type]
+            self.rollout_buffer = self._make_buffer()
+
+    def _make_buffer(self) -> EpisodeBuffer:
+        return EpisodeBuffer(
+            self.batch_size, self.observation_space, self.n_envs, action_space=self.action_space  # type: ignore[arg-type]
+        )
 
     def _resolve_reward_offset(self) -> float:
         """The numeric reward offset (probing the env's failure reward for ``"auto"``)."""
@@ -265,6 +284,8 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         if self._compute_terminated is None:
             self._compute_terminated = self._terminated_from_reward
         goal_shape = tuple(self.observation_space[DESIRED_KEY].shape or ())  # type: ignore[index]
+        if not is_vectorised(self._compute_terminated, goal_shape, self._last_obs):  # type: ignore[arg-type]
+            self._compute_terminated = row_by_row(self._compute_terminated)
         for name, method in (("compute_reward", self._compute_reward), ("compute_terminated", self._compute_terminated)):
             check_vectorised(method, name, goal_shape, self._last_obs, self._env_name)  # type: ignore[arg-type]
         return total_timesteps, callback
@@ -292,9 +313,12 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
             return False  # the batch budget is spent: stop before stepping the env again
         callback.on_rollout_start()
         sample_actions = self._behaviour_sampler()
+        continuous = self.policy.continuous
         while not rollout_buffer.full:
             actions = sample_actions(self._last_obs)  # type: ignore[arg-type]
-            new_obs, rewards, dones, infos = env.step(actions)
+            if continuous and not np.isfinite(actions).all():
+                self._refuse_non_finite_actions()
+            new_obs, rewards, dones, infos = env.step(self.policy.env_actions(actions))
             self.num_timesteps += env.num_envs
             callback.update_locals(locals())
             if not callback.on_step():
@@ -305,6 +329,20 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         callback.update_locals(locals())
         callback.on_rollout_end()
         return True
+
+    def _refuse_non_finite_actions(self) -> None:
+        obs = self._last_obs
+        assert isinstance(obs, dict)
+        bad = [key for key, value in obs.items() if np.asarray(value).dtype.kind == "f" and not np.isfinite(value).all()]
+        cause = (
+            f"the env {self._env_name} gave a non-finite observation (key {bad[0]!r}); check the env"
+            if bad
+            else "the policy's parameters are not finite; lower the learning rate"
+        )
+        raise RuntimeError(
+            f"The policy sampled a non-finite action at env step {self.num_timesteps} because {cause}: the env was not "
+            "stepped with it and the parameters are unchanged."
+        )
 
     def _behaviour_sampler(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
         """The policy that collects the batches, from raw VecEnv observations to actions: the current policy here."""
@@ -346,6 +384,9 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
         self._update_learning_rate(self.policy.optimizer)
         data = self.prepare_batch()
         stats = self._update(data)
+        if self.policy.normalizer is not None:
+            # after the step: the batch was trained on the log-probabilities it was collected with
+            self.policy.normalizer.update(self._real_observations(data))
         self._n_updates += 1
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/n_goals", int(data.goals.shape[0]))
@@ -356,6 +397,35 @@ class HindsightAlgorithm(OnPolicyAlgorithm):
     def _update(self, data: HindsightData) -> dict[str, float]:
         """Gradient steps on one relabelled batch; returns the values to log."""
         raise NotImplementedError
+
+    @staticmethod
+    def _real_observations(data: HindsightData) -> dict[str, np.ndarray]:
+        """``{key: [N, ...]}`` every state of the batch's episodes, the final ones included and the padding left out."""
+        real = th.nn.functional.pad(data.action_mask, (1, 0), value=True)  # s_0 .. s_L of each episode
+        return {key: value[real].cpu().numpy() for key, value in data.observations.items()}
+
+    @staticmethod
+    def weight_statistics(
+        log_probs: th.Tensor, original_log_probs: th.Tensor, weights: th.Tensor, data: HindsightData
+    ) -> dict[str, float]:
+        """
+        What shows importance-weight degeneracy, for the logs: the minimum and mean over goals of each goal's effective
+        sample size, and the largest ``|log rho|`` of a per-decision ratio product.
+
+        :param log_probs: ``[E, G, T]`` under the hindsight goals.
+        :param original_log_probs: ``[E, T]`` under the goals pursued.
+        :param weights: ``[E, G, T]`` the importance weights.
+        :param data: the batch.
+        """
+        if weights.shape[1] == 0:
+            return {}
+        per_goal = hindsight.goal_effective_sample_sizes(weights, data.action_mask)
+        log_rho = hindsight.log_ratio_cumsum(log_probs, original_log_probs, data.action_mask)
+        return {
+            "effective_sample_size_min_goal": float(per_goal.min()),
+            "effective_sample_size_mean_goal": float(per_goal.mean()),
+            "max_abs_log_ratio": float(hindsight.max_abs_log_ratio(log_rho, data.action_mask)),
+        }
 
     def _refuse_overflow(self, values: th.Tensor, what: str, option: str) -> None:
         """

@@ -60,6 +60,20 @@ def env_name(env: VecEnv) -> str:
     return type(env).__name__
 
 
+def is_vectorised(method: Callable[..., Any], goal_shape: tuple[int, ...], sample: dict) -> bool:
+    """
+    Whether a GoalEnv method returns one value per (achieved, desired) pair of a batch.
+
+    :param method: ``compute_reward`` or ``compute_terminated``.
+    :param goal_shape: the shape of one goal.
+    :param sample: a (batched) reset observation.
+    """
+    n_pairs = 3
+    achieved = goal_rows(np.repeat(np.asarray(sample[ACHIEVED_KEY])[:1], n_pairs, axis=0), goal_shape)
+    desired = goal_rows(np.repeat(np.asarray(sample[DESIRED_KEY])[:1], n_pairs, axis=0), goal_shape)
+    return np.asarray(method(achieved, desired, {"time_step": np.arange(1, n_pairs + 1)})).size == n_pairs
+
+
 def check_vectorised(method: Callable[..., Any], name: str, goal_shape: tuple[int, ...], sample: dict, env: str) -> None:
     """
     Raise a one-sentence error when a GoalEnv method does not return one value per (achieved, desired) pair.
@@ -70,16 +84,32 @@ def check_vectorised(method: Callable[..., Any], name: str, goal_shape: tuple[in
     :param sample: a (batched) reset observation.
     :param env: the env's name, for the message.
     """
-    n_pairs = 3
-    achieved = goal_rows(np.repeat(np.asarray(sample[ACHIEVED_KEY])[:1], n_pairs, axis=0), goal_shape)
-    desired = goal_rows(np.repeat(np.asarray(sample[DESIRED_KEY])[:1], n_pairs, axis=0), goal_shape)
-    out = np.asarray(method(achieved, desired, {"time_step": np.arange(1, n_pairs + 1)}))
-    if out.size != n_pairs:
+    if not is_vectorised(method, goal_shape, sample):
         raise ValueError(
-            f"{name} of the env {env} returned shape {out.shape} for a batch of {n_pairs} (achieved_goal, desired_goal) "
-            f"pairs of shape {achieved.shape}: hindsight relabels whole batches, so it must be vectorised (one value "
-            "per row, as gymnasium-robotics' GoalEnv)."
+            f"{name} of the env {env} does not return one value per row for a batch of (achieved_goal, desired_goal) "
+            f"pairs of shape [N, {', '.join(map(str, goal_shape)) or 1}]: hindsight relabels whole batches, so it must "
+            "be vectorised (as gymnasium-robotics' compute_reward and SB3's HER require)."
         )
+
+
+def row_by_row(method: Callable[..., Any]) -> Callable[..., np.ndarray]:
+    """
+    A vectorised ``compute_terminated`` from one that takes a single pair (gymnasium-robotics' Fetch and PointMaze
+    envs return one bool whatever they are given): it is called on each row, with that row's ``info`` values.
+
+    :param method: the env's ``compute_terminated``.
+    :return: a function of ``[N, *goal shape]`` batches returning ``[N]`` bools.
+    """
+
+    def call(achieved: np.ndarray, desired: np.ndarray, info: dict[str, np.ndarray]) -> np.ndarray:
+        rows = ({key: value[k] for key, value in info.items()} for k in range(len(achieved)))
+        return np.fromiter(
+            (bool(np.asarray(method(a, d, i)).reshape(-1)[0]) for a, d, i in zip(achieved, desired, rows, strict=True)),
+            dtype=bool,
+            count=len(achieved),
+        )
+
+    return call
 
 
 def check_finite(batch: EpisodeBatch, goal_rewards: np.ndarray, env: str) -> None:
@@ -148,7 +178,8 @@ class EpisodeBatch:
 
     :param observations: each key ``[E, T + 1, ...]``: states ``s_0 .. s_L`` (the last from
         ``terminal_observation``), padded by repeating the final state.
-    :param actions: ``[E, T]`` action indices (0 at padded slots).
+    :param actions: ``[E, T, *action shape]`` actions as the policy sampled them: indices for Discrete spaces,
+        unclipped vectors for Box ones (0 at padded slots).
     :param rewards: ``[E, T]`` rewards the env gave for the original goals.
     :param action_mask: ``[E, T]`` real actions.
     :param lengths: ``[E]`` number of actions of each episode.
@@ -182,7 +213,7 @@ class HindsightData:
     Tensors of one batch, relabelled for its hindsight goals (see :mod:`sb3_hindsight.common.hindsight`).
 
     :param observations: each key ``[E, T + 1, ...]``.
-    :param actions: ``[E, T]``.
+    :param actions: ``[E, T, *action shape]``.
     :param action_mask: ``[E, T]``.
     :param rewards: ``[E, T]`` original-goal rewards.
     :param goals: ``[G, *goal shape]`` the hindsight goal set shared by the batch.
@@ -228,9 +259,17 @@ class EpisodeBuffer:
     :param observation_space: the Dict observation space.
     :param n_envs: number of sub-envs of the VecEnv.
     :param initial_capacity: steps preallocated per running episode (grows when exceeded).
+    :param action_space: the action space (``None``: one integer per action, as a Discrete space's).
     """
 
-    def __init__(self, batch_size: int, observation_space: spaces.Dict, n_envs: int, initial_capacity: int = 64) -> None:
+    def __init__(
+        self,
+        batch_size: int,
+        observation_space: spaces.Dict,
+        n_envs: int,
+        initial_capacity: int = 64,
+        action_space: spaces.Space | None = None,
+    ) -> None:
         if batch_size < 1:
             raise ValueError(f"batch_size must be a positive number of episodes, got {batch_size}.")
         self.batch_size = batch_size
@@ -241,7 +280,13 @@ class EpisodeBuffer:
             key: np.zeros((n_envs, initial_capacity + 1, *(space.shape or ())), dtype=space.dtype)
             for key, space in observation_space.spaces.items()
         }
-        self._actions = np.zeros((n_envs, initial_capacity), dtype=np.int64)
+        self._action_shape: tuple[int, ...]
+        self._action_dtype: np.dtype
+        if action_space is None or isinstance(action_space, spaces.Discrete):
+            self._action_shape, self._action_dtype = (), np.dtype(np.int64)
+        else:
+            self._action_shape, self._action_dtype = tuple(action_space.shape or ()), np.dtype(np.float32)
+        self._actions = np.zeros((n_envs, initial_capacity, *self._action_shape), dtype=self._action_dtype)
         self._rewards = np.zeros((n_envs, initial_capacity), dtype=np.float32)
         self._steps = np.zeros(n_envs, dtype=np.int64)
         self._completed: deque[tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, bool]] = deque()
@@ -278,7 +323,7 @@ class EpisodeBuffer:
         Store one step of every sub-env.
 
         :param obs: the observations the actions were taken in (each ``[n_envs, ...]``).
-        :param actions: ``[n_envs]``.
+        :param actions: ``[n_envs, *action shape]`` as the policy sampled them.
         :param rewards: ``[n_envs]``.
         :param dones: ``[n_envs]`` episode ended (terminated or truncated) with this step.
         :param infos: per-env infos; ended episodes carry ``terminal_observation``, and ``TimeLimit.truncated`` when
@@ -289,7 +334,7 @@ class EpisodeBuffer:
         steps = self._steps
         for key, value in obs.items():
             self._obs[key][self._env_index, steps] = value
-        self._actions[self._env_index, steps] = np.asarray(actions).reshape(self.n_envs)
+        self._actions[self._env_index, steps] = np.asarray(actions).reshape(self.n_envs, *self._action_shape)
         self._rewards[self._env_index, steps] = rewards
         self._steps += 1
         if dones.any():
@@ -322,7 +367,7 @@ class EpisodeBuffer:
                 stacked[i, : lengths[i] + 1] = obs[key]
                 stacked[i, lengths[i] + 1 :] = obs[key][-1]
             observations[key] = stacked
-        actions = np.zeros((n, horizon), dtype=np.int64)
+        actions = np.zeros((n, horizon, *self._action_shape), dtype=self._action_dtype)
         rewards = np.zeros((n, horizon), dtype=np.float32)
         for i, (_, episode_actions, episode_rewards, _) in enumerate(episodes):
             actions[i, : lengths[i]] = episode_actions
@@ -423,7 +468,7 @@ def relabel(
     :return: ``rewards``, ``alive`` and ``bootstrap`` (the last action of each cut-short relabelled episode), each
         ``[E, G, T]``.
     """
-    n_episodes, horizon = batch.actions.shape
+    n_episodes, horizon = batch.actions.shape[:2]
     n_goals = len(goals)
     if n_goals == 0:
         empty = np.zeros((n_episodes, 0, horizon), dtype=np.float32)

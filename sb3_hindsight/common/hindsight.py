@@ -282,10 +282,41 @@ def effective_sample_size(weights: th.Tensor, action_mask: th.Tensor) -> th.Tens
     :param action_mask: ``[E, T]`` real actions.
     :return: scalar tensor in ``[1, E]`` (0 for an empty batch).
     """
+    per_slot, weighted = _slot_effective_sample_sizes(weights)
+    return per_slot.sum() / weighted.sum().clamp_min(1)
+
+
+def _slot_effective_sample_sizes(weights: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+    """``[G, T]`` Kish's effective sample size of each (goal, step) (0 where every weight is 0), and where some is not."""
     squares = (weights * weights).sum(0)
     total = weights.sum(0)
-    per_slot = total * total / squares.clamp_min(th.finfo(weights.dtype).tiny)  # 0 where every weight is 0
-    return per_slot.sum() / (squares > 0).sum().clamp_min(1)
+    return total * total / squares.clamp_min(th.finfo(weights.dtype).tiny), squares > 0
+
+
+def goal_effective_sample_sizes(weights: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
+    """
+    Kish's effective sample size over episodes of each goal, averaged over the steps some episode has an action at:
+    a goal whose weights all sit on one episode has 1, whatever the others.
+
+    :param weights: ``[E, G, T]`` importance weights.
+    :param action_mask: ``[E, T]`` real actions.
+    :return: ``[G]`` in ``[1, E]`` (0 for a goal with no weight).
+    """
+    per_slot, weighted = _slot_effective_sample_sizes(weights)
+    return per_slot.sum(-1) / weighted.sum(-1).clamp_min(1)
+
+
+def max_abs_log_ratio(log_rho: th.Tensor, action_mask: th.Tensor) -> th.Tensor:
+    """
+    The largest ``|log rho|`` over the real actions: how far some goal's ratio product is from 1 (a Gaussian's reaches
+    hundreds, where the weights above stay finite only because they are taken in log space).
+
+    :param log_rho: ``[E, G, T]`` from :func:`log_ratio_cumsum`.
+    :param action_mask: ``[E, T]`` real actions.
+    :return: scalar tensor (0 for an empty batch).
+    """
+    values = log_rho.abs().masked_fill(~action_mask.unsqueeze(1), 0.0)
+    return values.amax() if values.numel() else values.new_zeros(())
 
 
 # ---------------------------------------------------------------------------------------------------------------

@@ -9,6 +9,12 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from gymnasium import spaces
+from stable_baselines3.common.distributions import (
+    CategoricalDistribution,
+    DiagGaussianDistribution,
+    Distribution,
+    SquashedDiagGaussianDistribution,
+)
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.preprocessing import is_image_space, preprocess_obs
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
@@ -18,10 +24,41 @@ from torch import nn
 
 from sb3_hindsight.common.cnn import GoalCnnExtractor, GoalMlpExtractor, goal_input_dim
 from sb3_hindsight.common.hindsight import taken_action_values
+from sb3_hindsight.common.normalization import ObservationNormalizer
 
 GOAL_KEY = "desired_goal"
 STATE_KEY = "observation"
 ACHIEVED_KEY = "achieved_goal"
+#: bounds of a state-dependent log std (as SB3's SAC)
+LOG_STD_MIN, LOG_STD_MAX = -20.0, 2.0
+
+
+def check_action_space(action_space: spaces.Space, algorithm: str) -> None:
+    """
+    Raise a one-sentence error for an action space the goal-conditional policies do not serve: they serve Discrete
+    (softmax) and bounded Box (diagonal Gaussian) spaces.
+
+    :param action_space: the env's action space.
+    :param algorithm: the algorithm's name, for the message.
+    """
+    if isinstance(action_space, spaces.Discrete):
+        return
+    if isinstance(action_space, spaces.Box):
+        if not (np.isfinite(action_space.low).all() and np.isfinite(action_space.high).all()):
+            raise ValueError(
+                f"{algorithm} needs a bounded Box action space, got {action_space}: its Gaussian policy clips (or squashes) "
+                "actions to the bounds and its std is on their scale; bound the actions (e.g. gymnasium's RescaleAction)."
+            )
+        if len(action_space.shape) != 1:
+            raise ValueError(
+                f"{algorithm} needs a Box action space of vectors, got shape {action_space.shape}: flatten the actions "
+                "(e.g. gymnasium's FlattenObservation applied to actions through a wrapper)."
+            )
+        return
+    raise ValueError(
+        f"{algorithm} serves Discrete and bounded Box action spaces, got {action_space}: a {type(action_space).__name__} "
+        "space has no policy here yet; flatten it into a Discrete space (one action per combination) or a Box."
+    )
 
 
 def init_weights(module: nn.Module, weight_init: str, init_std: float) -> None:
@@ -162,9 +199,15 @@ class NumpyMlpActor:
     parameters the optimiser updates in place, so the mirror always computes the policy's current logits; the
     uniform draws come from torch's generator, so seeding and saved RNG states behave as for the torch path.
 
+    A Gaussian policy's draws are ``mean + std * randn`` from torch's generator too, as the torch path draws them.
+
     :param layers: ``("linear", weight, bias)`` and ``("activation", function, None)`` steps of the head.
-    :param n_actions: number of actions.
+    :param n_actions: number of actions (Discrete) or the action vector's size (Box).
     :param relative_goal: the input holds the goal's difference from the achieved goal and its magnitude too.
+    :param raw_goal: the input holds the raw goal.
+    :param gaussian: ``None`` for a softmax policy; for a Gaussian, ``"state_independent"`` or ``"state_dependent"``.
+    :param log_std: the state-independent log std (a view of the parameter).
+    :param squash: a tanh-squashed Gaussian.
     """
 
     ACTIVATIONS: ClassVar[dict[type[nn.Module], Callable[[np.ndarray], np.ndarray]]] = {
@@ -173,15 +216,32 @@ class NumpyMlpActor:
     }
 
     def __init__(
-        self, layers: list[tuple[str, Any, Any]], n_actions: int, relative_goal: bool = False, raw_goal: bool = True
+        self,
+        layers: list[tuple[str, Any, Any]],
+        n_actions: int,
+        relative_goal: bool = False,
+        raw_goal: bool = True,
+        gaussian: str | None = None,
+        log_std: np.ndarray | None = None,
+        squash: bool = False,
     ) -> None:
         self.layers = layers
         self.n_actions = n_actions
         self.relative_goal, self.raw_goal = relative_goal, raw_goal
+        self.gaussian, self.log_std, self.squash = gaussian, log_std, squash
+        #: ``{key: (mean, std)}`` of the policy's observation normaliser, set before each batch is collected
+        self.normalization: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self.clip_obs = np.inf
 
     @classmethod
-    def from_network(cls, network: GoalConditionedNetwork, n_actions: int) -> NumpyMlpActor | None:
-        """The mirror of ``network``, or ``None`` when it is not a CPU MLP over a :class:`GoalMlpExtractor`."""
+    def from_network(cls, network: GoalConditionedNetwork, n_actions: int, **kwargs: Any) -> NumpyMlpActor | None:
+        """
+        The mirror of ``network``, or ``None`` when it is not a CPU MLP over a :class:`GoalMlpExtractor`.
+
+        :param network: the actor.
+        :param n_actions: as the constructor's.
+        :param kwargs: the constructor's Gaussian options.
+        """
         if type(network.features_extractor) is not GoalMlpExtractor:
             return None
         layers: list[tuple[str, Any, Any]] = []
@@ -194,10 +254,22 @@ class NumpyMlpActor:
             else:
                 return None
         extractor = network.features_extractor
-        return cls(layers, n_actions, extractor.relative_goal, extractor.raw_goal)
+        return cls(layers, n_actions, extractor.relative_goal, extractor.raw_goal, **kwargs)
 
-    def logits(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        """Action logits of raw numpy observations of a VecEnv, ``[n_envs, n_actions]``."""
+    def outputs(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """The actor's outputs (logits, or Gaussian parameters) of raw numpy observations of a VecEnv, ``[n_envs, n]``."""
+        obs = {
+            key: (
+                np.clip(
+                    (value.astype(np.float32) - self.normalization[key][0]) / self.normalization[key][1],
+                    -self.clip_obs,
+                    self.clip_obs,
+                )
+                if key in self.normalization
+                else value
+            )
+            for key, value in obs.items()
+        }
         n_rows = len(obs[GOAL_KEY])
         goal = obs[GOAL_KEY].reshape(n_rows, -1)
         parts = [obs[STATE_KEY].reshape(n_rows, -1)] + ([goal] if self.raw_goal else [])
@@ -215,8 +287,18 @@ class NumpyMlpActor:
         return x
 
     def sample(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        """Sample one action per row of ``obs`` (inverse CDF, like the torch path)."""
-        logits = self.logits(obs)
+        """Sample one action per row of ``obs`` (inverse CDF for a softmax, ``mean + std * randn`` for a Gaussian)."""
+        if self.gaussian is not None:
+            mean = self.outputs(obs)
+            if self.gaussian == "state_dependent":
+                mean, log_std = np.split(mean, 2, axis=1)
+                log_std = np.clip(log_std, LOG_STD_MIN, LOG_STD_MAX)
+            else:
+                assert self.log_std is not None
+                log_std = self.log_std
+            actions = mean + np.exp(log_std) * th.randn(mean.shape).numpy()
+            return np.tanh(actions) if self.squash else actions
+        logits = self.outputs(obs)
         cumulative = np.exp(logits - logits.max(axis=1, keepdims=True)).cumsum(axis=1)
         uniform = th.rand(len(logits), 1).numpy() * cumulative[:, -1:]
         return np.minimum((cumulative < uniform).sum(axis=1), self.n_actions - 1)
@@ -224,14 +306,20 @@ class NumpyMlpActor:
 
 class GoalConditionedPolicy(BasePolicy):
     """
-    Softmax policy ``pi(a | s, g)`` with an optional goal-conditional critic of ``(state, goal, time step)``.
+    Goal-conditional policy ``pi(a | s, g)`` with an optional goal-conditional critic of ``(state, goal, time step)``:
+    a softmax over a Discrete action space, a diagonal Gaussian (SB3's distributions) over a bounded Box one.
+
+    A Gaussian's actions are kept as sampled, unclipped, for the log-probabilities, and clipped to the space only for
+    the env step (:meth:`env_actions`), as SB3's PPO does; a squashed Gaussian samples ``tanh`` of a Gaussian, rescaled
+    to the bounds for the env step, with the log-probability's tanh correction (SB3's
+    :class:`~stable_baselines3.common.distributions.SquashedDiagGaussianDistribution`).
 
     The critic is either a state-value network (``critic="value"``, one output) or an action-value network
     (``critic="q"``, one output per action). It has its own features extractor and its own Adam optimiser
     (``critic_optimizer``) with ``critic_learning_rate``.
 
     :param observation_space: Dict observation space (GoalEnv convention).
-    :param action_space: Discrete action space.
+    :param action_space: Discrete or bounded Box action space.
     :param lr_schedule: learning-rate schedule of the policy.
     :param net_arch: hidden layers of the policy head (default ``[256, 256]``).
     :param activation_fn: activation of the hidden layers (default tanh).
@@ -259,7 +347,14 @@ class GoalConditionedPolicy(BasePolicy):
     :param probability_floor: the updates use ``log(pi(a|s,g) + probability_floor)`` (0: the exact ``log pi``
         of the thesis's equations). The original HPG code adds 1e-12: an action a goal's policy already rules out
         then gets no gradient, where the exact ``log pi`` keeps pushing it down whenever its return term is
-        negative. With a baseline or a critic that matters (see :doc:`/guide/results`); acting is unaffected.
+        negative. With a baseline or a critic that matters (see :doc:`/guide/results`); acting is unaffected. Softmax
+        policies only (a density has no floor).
+    :param log_std_init: initial log std of a Gaussian policy.
+    :param state_dependent_std: the actor outputs the log std beside the mean (clipped to [-20, 2]); ``False``: one
+        learned log std per action dimension, as SB3's PPO.
+    :param squash_output: a tanh-squashed Gaussian (Box actions only).
+    :param normalize_observations: the networks see the observation and the goals normalised by running statistics
+        (:class:`~sb3_hindsight.common.normalization.ObservationNormalizer`), saved with the policy.
     :param use_sde: unused (SB3 compatibility).
     """
 
@@ -289,8 +384,20 @@ class GoalConditionedPolicy(BasePolicy):
         relative_goal: bool = False,
         raw_goal: bool = True,
         probability_floor: float = 0.0,
+        log_std_init: float = 0.0,
+        state_dependent_std: bool = False,
+        squash_output: bool = False,
+        normalize_observations: bool = False,
         use_sde: bool = False,
     ) -> None:
+        check_action_space(action_space, "GoalConditionedPolicy")
+        continuous = isinstance(action_space, spaces.Box)
+        if not continuous and (squash_output or state_dependent_std):
+            raise ValueError("squash_output and state_dependent_std are options of Gaussian policies, for Box action spaces.")
+        if continuous and probability_floor > 0:
+            raise ValueError(
+                f"probability_floor={probability_floor} applies to softmax policies: a Gaussian's density has no floor."
+            )
         extractor_kwargs = dict(features_extractor_kwargs or {})
         if relative_goal or not raw_goal:
             if features_extractor_class not in (GoalMlpExtractor, GoalCnnExtractor):
@@ -308,9 +415,14 @@ class GoalConditionedPolicy(BasePolicy):
             optimizer_class=optimizer_class,
             optimizer_kwargs=optimizer_kwargs,
             normalize_images=normalize_images,
+            squash_output=squash_output,
         )
         if critic not in (None, "value", "q"):
             raise ValueError(f"Unknown critic {critic!r}: use None, 'value' or 'q'.")
+        if critic == "q" and continuous:
+            raise ValueError(
+                "An action-value critic Q(s, a, g) with one output per action needs a Discrete action space, got a Box one."
+            )
         if not 0.0 <= probability_floor < 1.0:
             raise ValueError(f"probability_floor must be in [0, 1), got {probability_floor}.")
         self.net_arch = [256, 256] if net_arch is None else list(net_arch)
@@ -330,15 +442,33 @@ class GoalConditionedPolicy(BasePolicy):
             isinstance(space, spaces.Box) and space.dtype == np.float32 for space in observation_space.spaces.values()
         )
         self._float_cast_only = all(numpy_actor_serves(space) for space in observation_space.spaces.values())
-        n_actions = int(action_space.n)
+        self.log_std_init = log_std_init
+        self.state_dependent_std = state_dependent_std
+        self.normalize_observations = normalize_observations
+        self.normalizer = ObservationNormalizer(observation_space) if normalize_observations else None
+        self.action_dist: Distribution
+        if continuous:
+            n_actions = int(action_space.shape[0])  # type: ignore[index]
+            distribution = SquashedDiagGaussianDistribution if squash_output else DiagGaussianDistribution
+            self.action_dist = distribution(n_actions)
+            n_outputs = 2 * n_actions if state_dependent_std else n_actions
+        else:
+            n_actions = n_outputs = int(action_space.n)  # type: ignore[attr-defined]
+            self.action_dist = CategoricalDistribution(n_actions)
+        self.n_actions = n_actions
 
-        self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_actions, self.net_arch, activation_fn)
+        self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_outputs, self.net_arch, activation_fn)
         init_weights(self.actor, weight_init, init_std)
+        actor_parameters = list(self.actor.parameters())
+        self.log_std: nn.Parameter | None = None
+        if continuous and not state_dependent_std:
+            self.log_std = nn.Parameter(th.full((n_actions,), float(log_std_init)))
+            actor_parameters.append(self.log_std)
         if optimizer_kwargs is None and optimizer_class is th.optim.Adam:
             self.optimizer_kwargs = {"fused": True}  # same Adam, one kernel: ~3x faster steps for these small nets
         # Ignored as in SB3: optimizer_class is any torch optimizer, and Optimizer itself takes no lr.
         self.optimizer = self.optimizer_class(  # type: ignore[call-arg]
-            self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+            actor_parameters, lr=lr_schedule(1), **self.optimizer_kwargs
         )
 
         self.critic: GoalConditionedNetwork | None = None
@@ -370,6 +500,10 @@ class GoalConditionedPolicy(BasePolicy):
             relative_goal=self.relative_goal,
             raw_goal=self.raw_goal,
             probability_floor=self.probability_floor,
+            log_std_init=self.log_std_init,
+            state_dependent_std=self.state_dependent_std,
+            squash_output=self.squash_output,
+            normalize_observations=self.normalize_observations,
         )
         data["features_extractor_kwargs"] = {
             k: v for k, v in self.features_extractor_kwargs.items() if k not in ("relative_goal", "raw_goal")
@@ -381,12 +515,14 @@ class GoalConditionedPolicy(BasePolicy):
         Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged).
 
         :param obs: raw observation dict, each value ``[*batch, *space shape]`` (any number of batch dimensions).
-        :return: each value ``[*batch, *preprocessed shape]``.
+        :return: each value ``[*batch, *preprocessed shape]``, normalised when the policy normalises observations.
         """
-        if self._float_boxes_only:
-            return obs  # type: ignore[return-value]
         assert isinstance(obs, dict) and isinstance(self.observation_space, spaces.Dict)
-        return {key: self._preprocess_space(value, self.observation_space[key]) for key, value in obs.items()}
+        if not self._float_boxes_only:
+            obs = {key: self._preprocess_space(value, self.observation_space[key]) for key, value in obs.items()}
+        if self.normalizer is not None:
+            obs = {key: self.normalizer.normalize(key, value) for key, value in obs.items()}
+        return obs  # type: ignore[return-value]
 
     def _preprocess_space(self, value: th.Tensor, space: spaces.Space) -> th.Tensor:
         # SB3's preprocess_obs takes one batch dimension (MultiDiscrete even needs exactly [batch, n]).
@@ -402,28 +538,89 @@ class GoalConditionedPolicy(BasePolicy):
         :param goals: ``[*batch, *goal shape]`` raw goals.
         :return: ``[*batch, *preprocessed goal shape]``.
         """
-        if self._float_boxes_only:
-            return goals
         assert isinstance(self.observation_space, spaces.Dict)
-        return self._preprocess_space(goals, self.observation_space[GOAL_KEY])
+        if not self._float_boxes_only:
+            goals = self._preprocess_space(goals, self.observation_space[GOAL_KEY])
+        if self.normalizer is not None:
+            goals = self.normalizer.normalize(GOAL_KEY, goals)
+        return goals
 
     def goal_logits(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
         """
-        Action logits of every state of every episode under every goal of that episode.
+        The actor's outputs for every state of every episode under every goal of that episode: action logits of a
+        softmax policy, the means (then the log stds, when they depend on the state) of a Gaussian.
 
         :param obs: raw observation dict, each value ``[E, T, ...]``.
         :param goals: ``[E, G, *goal shape]`` raw goals.
-        :return: ``[E, G, T, n_actions]``.
+        :return: ``[E, G, T, n_outputs]``.
         """
         return self.actor.forward_goals(self.preprocess(obs), self.preprocess_goals(goals))
 
     def logits(self, obs: PyTorchObs) -> th.Tensor:
-        """Action logits of raw (unprocessed) observations with a leading batch dimension."""
+        """The actor's outputs (as :meth:`goal_logits`) of raw observations with a leading batch dimension."""
         return self.actor(self.preprocess(obs))
+
+    @property
+    def continuous(self) -> bool:
+        """A Gaussian policy over a Box action space."""
+        return isinstance(self.action_space, spaces.Box)
+
+    def gaussian_parameters(self, outputs: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        """
+        The mean and log std of a Gaussian policy from the actor's outputs.
+
+        :param outputs: ``[..., n_outputs]``.
+        :return: mean and log std, each ``[..., action dim]``.
+        """
+        if self.log_std is None:
+            mean, log_std = outputs.chunk(2, dim=-1)
+            return mean, log_std.clamp(LOG_STD_MIN, LOG_STD_MAX)
+        return outputs, self.log_std.expand_as(outputs)
+
+    def output_log_probs(self, outputs: th.Tensor, actions: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        """
+        ``log pi(a_t | s_t, g)`` as the updates use them, and the entropy of ``pi(. | s_t, g)``, from the actor's outputs.
+
+        :param outputs: ``[E, G, T, n_outputs]``.
+        :param actions: ``[E, T, *action shape]`` as sampled.
+        :return: ``[E, G, T]`` log-probabilities (with the probability floor of a softmax) and entropies (exact; for a
+            squashed Gaussian, which has none in closed form, ``-log pi`` of the action taken, as SB3's PPO estimates it).
+        """
+        if not self.continuous:
+            exact = th.log_softmax(outputs, dim=-1)
+            entropy = -(exact.exp() * exact).sum(-1)
+            return taken_action_values(self.action_log_probs(outputs), actions), entropy
+        mean, log_std = self.gaussian_parameters(outputs)
+        rows = mean.shape[:-1]
+        flat = mean.reshape(-1, self.n_actions), log_std.reshape(-1, self.n_actions)
+        distribution = self.action_dist.proba_distribution(*flat)  # type: ignore[call-arg]
+        taken = actions.unsqueeze(1).expand(mean.shape).reshape(-1, self.n_actions)
+        log_probs = distribution.log_prob(taken).reshape(rows)
+        closed_form = distribution.entropy()
+        return log_probs, (-log_probs if closed_form is None else closed_form.reshape(rows))
+
+    def env_actions(self, actions: np.ndarray) -> np.ndarray:
+        """
+        The actions the env is stepped with: a Gaussian's clipped to the space (rescaled from [-1, 1] when squashed).
+
+        :param actions: ``[n_envs, *action shape]`` as sampled.
+        :return: the same shape.
+        """
+        if not self.continuous:
+            return actions
+        if self.squash_output:
+            return self.unscale_action(actions)
+        assert isinstance(self.action_space, spaces.Box)
+        return np.clip(actions, self.action_space.low, self.action_space.high)
 
     def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         """Sample (or take the most probable) action for each observation of the batch (no gradient)."""
         logits = self.actor.act(self.preprocess(obs))
+        if self.continuous:
+            mean, log_std = self.gaussian_parameters(logits)
+            # the numpy mirror draws the same randn from the same generator
+            actions = mean if deterministic else mean + log_std.exp() * th.randn(mean.shape, device=mean.device)
+            return th.tanh(actions) if self.squash_output else actions
         if deterministic:
             return logits.argmax(dim=-1)
         # Inverse-CDF sampling: the distribution of Categorical(logits).sample(), several times cheaper per call.
@@ -451,13 +648,22 @@ class GoalConditionedPolicy(BasePolicy):
         the actor when it is a CPU MLP (:class:`NumpyMlpActor`), else this policy's torch forward.
         """
         # The mirror holds views of the parameters: rebuild it only when the parameters were replaced.
-        key = tuple(parameter.data_ptr() for parameter in self.actor.parameters())
+        parameters = [*self.actor.parameters(), *([] if self.log_std is None else [self.log_std])]
+        key = tuple(parameter.data_ptr() for parameter in parameters)
         if getattr(self, "_mirror_key", None) != key:
             # Spaces that SB3 preprocesses beyond a float cast (one-hot, scaled images) take the torch path.
-            n_actions = int(self.action_space.n)  # type: ignore[attr-defined]
-            self._mirror = NumpyMlpActor.from_network(self.actor, n_actions) if self._float_cast_only else None
+            gaussian: dict[str, Any] = {}
+            if self.continuous:
+                kind = "state_independent" if self.log_std is not None else "state_dependent"
+                log_std = None if self.log_std is None else self.log_std.detach().numpy()
+                gaussian = dict(gaussian=kind, log_std=log_std, squash=self.squash_output)
+            serves = self._float_cast_only and self.device.type == "cpu"
+            self._mirror = NumpyMlpActor.from_network(self.actor, self.n_actions, **gaussian) if serves else None
             self._mirror_key = key
         if self._mirror is not None and self.device.type == "cpu":
+            if self.normalizer is not None:  # the statistics change between batches, not during one
+                self._mirror.normalization = self.normalizer.numpy_statistics()
+                self._mirror.clip_obs = self.normalizer.clip_obs
             return self._mirror.sample  # numpy arithmetic: the modules' train/eval mode plays no part
         self.set_training_mode(False)
 
@@ -487,14 +693,14 @@ class GoalConditionedPolicy(BasePolicy):
 
         :param obs: raw observation dict, each value ``[E, T, ...]`` (the states before each action).
         :param goals: ``[E, G, *goal shape]`` raw goals.
-        :param actions: ``[E, T]`` action indices.
+        :param actions: ``[E, T, *action shape]`` action indices or vectors.
         :param action_mask: ``[E, T]`` real actions: when given and the padding after shorter episodes is large,
             only the real rows go through the network; padded slots are then 0 (they are masked out downstream).
         :return: ``[E, G, T]``.
         """
         n_padded_rows = 0 if action_mask is None else int((~action_mask).sum()) * goals.shape[1]
         if action_mask is None or n_padded_rows < self.MIN_PADDED_ROWS_TO_PACK:
-            return taken_action_values(self.action_log_probs(self.goal_logits(obs, goals)), actions)
+            return self.output_log_probs(self.goal_logits(obs, goals), actions)[0]
         # Each real (episode, step) becomes a one-step "episode" with its episode's goals: [R, 1, ...] states.
         episode_idx, step_idx = action_mask.nonzero(as_tuple=True)
         rows = {key: value[episode_idx, step_idx].unsqueeze(1) for key, value in obs.items()}
@@ -511,14 +717,10 @@ class GoalConditionedPolicy(BasePolicy):
 
         :param obs: raw observation dict, each value ``[E, T, ...]``.
         :param goals: ``[E, G, *goal shape]`` raw goals.
-        :param actions: ``[E, T]`` action indices.
-        :return: log-probabilities ``[E, G, T]`` (with the probability floor, as the updates use them) and entropies
-            ``[E, G, T]`` (exact).
+        :param actions: ``[E, T, *action shape]``.
+        :return: log-probabilities and entropies ``[E, G, T]``, as :meth:`output_log_probs`.
         """
-        logits = self.goal_logits(obs, goals)
-        exact = th.log_softmax(logits, dim=-1)
-        entropy = -(exact.exp() * exact).sum(-1)
-        return taken_action_values(self.action_log_probs(logits), actions), entropy
+        return self.output_log_probs(self.goal_logits(obs, goals), actions)
 
     def goal_action_probs(self, obs: dict[str, th.Tensor], goals: th.Tensor) -> th.Tensor:
         """

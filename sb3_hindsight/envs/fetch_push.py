@@ -16,9 +16,7 @@ sb3_hindsight[robotics]``); they are imported only when the env is built.
 
 from __future__ import annotations
 
-import contextlib
 import copy
-import io
 import re
 from typing import Any, ClassVar, cast
 
@@ -27,6 +25,7 @@ import numpy as np
 from gymnasium import spaces
 
 from sb3_hindsight.envs.core import OBS_KEYS, GoalEnv, GoalInfo, extract_time_steps, goal_reward_terminated_truncated
+from sb3_hindsight.envs.registration import import_gymnasium_robotics
 
 #: Velocity increments of the 8 actions along ``(x, y)``, in the original code's order:
 #: ``+0.1 x, +0.1 y, -0.1 x, -0.1 y, +1 x, +1 y, -1 x, -1 y``.
@@ -41,19 +40,6 @@ _MAX_TENTHS = 10
 BASE_OBS_DIM = 25
 VELOCITY_DIM = 4
 GOAL_DIM = 3
-
-
-def import_gymnasium_robotics() -> Any:
-    """
-    Import ``gymnasium_robotics`` (which registers the Fetch envs), silencing its import-time notice.
-
-    :return: the module.
-    :raises ImportError: when gymnasium-robotics (or MuJoCo) is not installed.
-    """
-    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
-        import gymnasium_robotics
-    gym.register_envs(gymnasium_robotics)
-    return gymnasium_robotics
 
 
 def newest_fetch_push_id() -> str:

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import importlib.util
+import io
+from typing import Any
+
 import gymnasium as gym
 
 NAMESPACE = "sb3_hindsight"
@@ -32,3 +37,33 @@ def register_envs() -> None:
     _register(f"{NAMESPACE}/FetchPushDiscrete-v0", "sb3_hindsight.envs.fetch_push:FetchPushDiscreteEnv")
     _register(f"{NAMESPACE}/MsPacmanGoal-v0", "sb3_hindsight.envs.ms_pacman:MsPacmanGoalEnv")
     # --- end of the FetchPush / Ms. Pac-man block ------------------------------------------------------------
+    # SB3's own BitFlippingEnv with continuous actions (bit i flips where action i > 0), for the CLI and the configs:
+    _register(
+        f"{NAMESPACE}/SB3BitFlippingContinuous-v0",
+        "stable_baselines3.common.envs:BitFlippingEnv",
+        {"n_bits": 8, "max_steps": 8, "continuous": True},
+    )
+
+
+def import_gymnasium_robotics() -> Any:
+    """
+    Import ``gymnasium_robotics`` (which registers the Fetch envs), silencing its import-time notice.
+
+    :return: the module.
+    :raises ImportError: when gymnasium-robotics (or MuJoCo) is not installed.
+    """
+    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
+        import gymnasium_robotics
+    gym.register_envs(gymnasium_robotics)
+    return gymnasium_robotics
+
+
+def register_third_party(env_id: str) -> None:
+    """
+    Register gymnasium-robotics' envs (Fetch, PointMaze, ...) when ``env_id`` is not registered and that optional
+    dependency is installed, so that its ids work wherever ours do.
+
+    :param env_id: a gymnasium id.
+    """
+    if env_id not in gym.registry and importlib.util.find_spec("gymnasium_robotics") is not None:
+        import_gymnasium_robotics()

@@ -27,7 +27,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvO
 from sb3_hindsight.envs.bit_flipping import BitFlippingEnv, render_bits_rgb
 from sb3_hindsight.envs.core import GoalEnv, GoalInfo, goal_reward_terminated_truncated
 from sb3_hindsight.envs.grid_world import GridWorldEnv, render_grid_rgb
-from sb3_hindsight.envs.registration import register_envs
+from sb3_hindsight.envs.registration import register_envs, register_third_party
 
 _GOAL_METHODS = ("compute_reward", "compute_terminated", "compute_truncated")
 _STATEFUL_METHODS = ("reset", "step", "render", "close")
@@ -459,6 +459,7 @@ def make_goal_vec_env(
     kwargs = env_kwargs
     if isinstance(env_id, str):
         register_envs()
+        register_third_party(env_id)
         env_class = None
         if env_id in gym.registry:
             spec = gym.spec(env_id)

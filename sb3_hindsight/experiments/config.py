@@ -246,6 +246,10 @@ IMPLICIT_POLICY_KWARGS: dict[str, Any] = {
     "relative_goal": False,
     "raw_goal": True,
     "probability_floor": 0.0,
+    "log_std_init": 0.0,
+    "state_dependent_std": False,
+    "squash_output": False,
+    "normalize_observations": False,
 }
 #: What a config means by leaving out the policy's units and init: the policy's own defaults, which the configs were
 #: written against, not those of an algorithm class (HPG's are ReLU and PyTorch's init). Unlike the values above, a

@@ -129,8 +129,8 @@ class HPG(_PolicyGradient):
             **kwargs,
         )
 
-    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any]) -> dict[str, Any]:
-        return {**super()._default_policy_kwargs(policy_kwargs), **relative_goal_network(policy_kwargs)}
+    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any], continuous: bool) -> dict[str, Any]:
+        return {**super()._default_policy_kwargs(policy_kwargs, continuous), **relative_goal_network(policy_kwargs)}
 
     def _default_probability_floor(self) -> float:
         return 1e-12 if self.baseline else 0.0
@@ -163,6 +163,7 @@ class HPG(_PolicyGradient):
             loss = loss + self.pursued_goal_weight * max(n_goals, 1) * original_loss
         stats["policy_loss"] = self._step(loss, self.policy.optimizer, "policy loss")
         stats["effective_sample_size"] = float(hindsight.effective_sample_size(weights, data.action_mask))
+        stats.update(self.weight_statistics(log_probs, original_log_probs, weights, data))
         return stats
 
 

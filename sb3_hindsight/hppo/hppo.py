@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import torch as th
+from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import FloatSchedule, explained_variance
 
@@ -171,8 +172,15 @@ class HPPO(HindsightAlgorithm):
     def _critic_kind(self) -> str | None:
         return "value" if self.baseline else None
 
-    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any]) -> dict[str, Any]:
-        return {**super()._default_policy_kwargs(policy_kwargs), **relative_goal_network(policy_kwargs)}
+    def _check_action_space(self, action_space: spaces.Space) -> None:
+        if isinstance(action_space, spaces.Box) and self.exploration_epsilon > 0:
+            raise ValueError(
+                f"exploration_epsilon={self.exploration_epsilon} mixes the policy with uniformly random actions, which a "
+                "Box action space has no finite set of; a Gaussian policy explores through its std (log_std_init)."
+            )
+
+    def _default_policy_kwargs(self, policy_kwargs: dict[str, Any], continuous: bool) -> dict[str, Any]:
+        return {**super()._default_policy_kwargs(policy_kwargs, continuous), **relative_goal_network(policy_kwargs)}
 
     def _setup_model(self) -> None:
         super()._setup_model()
@@ -183,7 +191,7 @@ class HPPO(HindsightAlgorithm):
 
     def _behaviour_sampler(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
         sample = super()._behaviour_sampler()
-        epsilon, n_actions = self.exploration_epsilon, int(self.action_space.n)  # type: ignore[attr-defined]
+        epsilon, n_actions = self.exploration_epsilon, self.policy.n_actions
         if epsilon == 0.0:
             return sample
 
@@ -258,7 +266,7 @@ class HPPO(HindsightAlgorithm):
         with th.no_grad():
             old_log_probs = self.policy.goal_log_probs(data.states, goals, data.actions, data.action_mask)
             behaviour = hindsight.epsilon_mixture_log_probs(
-                old_log_probs[:, n_goals], self.exploration_epsilon, int(self.action_space.n)  # type: ignore[attr-defined]
+                old_log_probs[:, n_goals], self.exploration_epsilon, self.policy.n_actions
             )
             hindsight_weights = hindsight.hindsight_weights(
                 old_log_probs[:, :n_goals], behaviour, data.action_mask, importance_weights=self.importance_weights
@@ -380,6 +388,10 @@ class HPPO(HindsightAlgorithm):
         n_goals = n_columns - 1
         logged["effective_sample_size"] = float(
             hindsight.effective_sample_size(rollout["weights"][:, :n_goals], data.action_mask)
+        )
+        old_log_probs = rollout["old_log_probs"]
+        logged.update(
+            self.weight_statistics(old_log_probs[:, :n_goals], rollout["behaviour"], rollout["weights"][:, :n_goals], data)
         )
         if self.baseline and bool(alive.any()):
             predicted = rollout["values"][..., :-1][alive].cpu().numpy()
