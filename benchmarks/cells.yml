@@ -443,7 +443,7 @@ parts:
       - {env: sb3_hindsight/BitFlipping8-v0, runs: 10}
       - {env: sb3_hindsight/EmptyRoom-v0, runs: 10}
       - {env: sb3_hindsight/FourRooms-v0, runs: 10}
-      - {env: sb3_hindsight/BitFlipping16-v0, runs: 8}
+      - {env: sb3_hindsight/BitFlipping16-v0, runs: 10}
 
   # Beyond the thesis: HPG's defaults (docs/guide/struggles.rst) on the thesis's tasks at batch size 4, at its budgets
   # in episodes, seeds 3-9, the README's "HPG defaults" column (benchmarks/studies/random_starts/thesis_pairs.py pairs

@@ -196,7 +196,19 @@ PointMaze_UMaze-v3:
   n_batches: 42
   eval_freq: 2
 
+PointMaze_Medium-v3:
+  <<: *continuous
+  n_batches: 42
+  eval_freq: 2
+
 sb3_hindsight/SB3BitFlippingContinuous-v0:
   <<: *continuous
   n_batches: 625
   eval_freq: 25
+
+# 500k env steps (2500 batches of 4 episodes), 21 evaluations: the budget a 2-core CPU allows in well under an hour;
+# a GPU machine's full run doubles n_batches (1M steps, HTRPO's budget), see benchmarks/studies/continuous/README.md.
+FetchPush-v4:
+  <<: *continuous
+  n_batches: 2500
+  eval_freq: 125

@@ -73,9 +73,20 @@ FetchReach-v4:
   n_batches: 100
   eval_freq: 5
 
-PointMaze_UMaze-v3:
+# PointMaze (300-step episodes): more reuse of each small batch (search: benchmarks/studies/continuous/README.md)
+PointMaze_UMaze-v3: &pointmaze
   <<: *continuous
   batch_size: 2
+  n_epochs: 10
+  n_minibatches: 8
+  learning_rate: !!float 1e-3
+  gamma: 0.95
+  n_batches: 84
+  eval_freq: 4
+
+# 600-step episodes: 100k env steps
+PointMaze_Medium-v3:
+  <<: *pointmaze
   n_batches: 84
   eval_freq: 4
 
@@ -83,3 +94,9 @@ sb3_hindsight/SB3BitFlippingContinuous-v0:
   <<: *continuous
   n_batches: 625
   eval_freq: 25
+
+# 500k env steps (2500 batches of 4 episodes), 21 evaluations, as hpg.yml's
+FetchPush-v4:
+  <<: *continuous
+  n_batches: 2500
+  eval_freq: 125

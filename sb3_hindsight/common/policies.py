@@ -9,12 +9,7 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from gymnasium import spaces
-from stable_baselines3.common.distributions import (
-    CategoricalDistribution,
-    DiagGaussianDistribution,
-    Distribution,
-    SquashedDiagGaussianDistribution,
-)
+from stable_baselines3.common.distributions import DiagGaussianDistribution, SquashedDiagGaussianDistribution
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.preprocessing import is_image_space, preprocess_obs
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
@@ -446,7 +441,8 @@ class GoalConditionedPolicy(BasePolicy):
         self.state_dependent_std = state_dependent_std
         self.normalize_observations = normalize_observations
         self.normalizer = ObservationNormalizer(observation_space) if normalize_observations else None
-        self.action_dist: Distribution
+        #: SB3's distribution of a Gaussian policy (a softmax policy's log-probabilities are its own, floor included)
+        self.action_dist: DiagGaussianDistribution | None = None
         if continuous:
             n_actions = int(action_space.shape[0])  # type: ignore[index]
             distribution = SquashedDiagGaussianDistribution if squash_output else DiagGaussianDistribution
@@ -454,7 +450,7 @@ class GoalConditionedPolicy(BasePolicy):
             n_outputs = 2 * n_actions if state_dependent_std else n_actions
         else:
             n_actions = n_outputs = int(action_space.n)  # type: ignore[attr-defined]
-            self.action_dist = CategoricalDistribution(n_actions)
+        #: actions of a Discrete space, dimensions of a Box one
         self.n_actions = n_actions
 
         self.actor = GoalConditionedNetwork(self.make_features_extractor(), n_outputs, self.net_arch, activation_fn)
@@ -512,7 +508,8 @@ class GoalConditionedPolicy(BasePolicy):
 
     def preprocess(self, obs: PyTorchObs) -> dict[str, th.Tensor]:
         """
-        Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged).
+        Normalise images and one-hot discrete parts, as SB3 extractors expect (float Boxes pass unchanged), then apply
+        the running normalisation of the observation and the goals when the policy has it.
 
         :param obs: raw observation dict, each value ``[*batch, *space shape]`` (any number of batch dimensions).
         :return: each value ``[*batch, *preprocessed shape]``, normalised when the policy normalises observations.
@@ -586,14 +583,14 @@ class GoalConditionedPolicy(BasePolicy):
         :return: ``[E, G, T]`` log-probabilities (with the probability floor of a softmax) and entropies (exact; for a
             squashed Gaussian, which has none in closed form, ``-log pi`` of the action taken, as SB3's PPO estimates it).
         """
-        if not self.continuous:
+        if self.action_dist is None:
             exact = th.log_softmax(outputs, dim=-1)
             entropy = -(exact.exp() * exact).sum(-1)
             return taken_action_values(self.action_log_probs(outputs), actions), entropy
         mean, log_std = self.gaussian_parameters(outputs)
         rows = mean.shape[:-1]
         flat = mean.reshape(-1, self.n_actions), log_std.reshape(-1, self.n_actions)
-        distribution = self.action_dist.proba_distribution(*flat)  # type: ignore[call-arg]
+        distribution = self.action_dist.proba_distribution(*flat)
         taken = actions.unsqueeze(1).expand(mean.shape).reshape(-1, self.n_actions)
         log_probs = distribution.log_prob(taken).reshape(rows)
         closed_form = distribution.entropy()

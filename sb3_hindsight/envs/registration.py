@@ -41,7 +41,7 @@ def register_envs() -> None:
     _register(
         f"{NAMESPACE}/SB3BitFlippingContinuous-v0",
         "stable_baselines3.common.envs:BitFlippingEnv",
-        {"n_bits": 8, "max_steps": 8, "continuous": True},
+        {"n_bits": 8, "max_steps": 8, "continuous": True, "render_mode": None},  # it renders nothing by default
     )
 
 

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from sb3_hindsight.envs.registration import register_third_party
 from sb3_hindsight.experiments.config import (
     ConfigError,
     RunConfig,
@@ -135,6 +136,7 @@ def _check_env(env_id: str, gym_packages: Sequence[str]) -> None:
             importlib.import_module(module)
         except ImportError as error:
             raise ConfigError(f"cannot import gym package {module!r}: {error}.") from error
+    register_third_party(env_id)
     if env_id in gym.registry:
         return
     close = difflib.get_close_matches(env_id, list(gym.registry), n=1)

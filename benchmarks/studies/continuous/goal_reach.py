@@ -198,7 +198,7 @@ def main() -> None:
         record = {**provenance, "seed": seed, **result}
         print(f"{args.algo} {args.env} seed {seed}: {result['success']} ({result['seconds']:.0f} s)")
         with Path(args.out).open("a") as out:
-            out.write(json.dumps(record) + "\n")
+            out.write(to_json(record) + "\n")  # policy_kwargs may hold classes (nn.ReLU): written as their repr
         sys.stdout.flush()
 
 
