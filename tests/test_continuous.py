@@ -509,10 +509,9 @@ def test_goal_reach_evaluates_through_the_peers_vec_normalize():
         return original(obs, **kwargs)
 
     model.predict = recording
-    env = script.make_env("FetchReach-v4", {})
-    script.greedy_success_rate(model, env, 1, normalizer)
-    raw, _ = env.reset(seed=1000)
-    np.testing.assert_allclose(seen[0]["observation"], normalizer.normalize_obs(raw)["observation"])
+    script.greedy_success_rate(model, script.evaluation_env("FetchReach-v4", {}, 1, normalizer), normalizer)
+    raw, _ = script.make_env("FetchReach-v4", {}).reset(seed=1000)
+    np.testing.assert_allclose(seen[0]["observation"][0], normalizer.normalize_obs(raw)["observation"])
 
 
 def test_the_results_page_is_what_summarize_writes_from_the_committed_runs():

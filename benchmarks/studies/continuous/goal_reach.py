@@ -44,13 +44,14 @@ from stable_baselines3 import PPO, SAC, HerReplayBuffer
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
-from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize, sync_envs_normalization
 from torch import nn
 
 from sb3_hindsight import ALGOS
 from sb3_hindsight.common.metadata import run_metadata, to_json
 from sb3_hindsight.envs import make_goal_vec_env
 from sb3_hindsight.envs.registration import register_third_party
+from sb3_hindsight.evaluation import evaluate_greedy
 from sb3_hindsight.experiments.config import resolve_run_config
 from sb3_hindsight.experiments.training import build_model
 
@@ -74,25 +75,26 @@ def make_env(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
     return Monitor(gym.make(env_id, **env_kwargs))
 
 
-def episode_success(info: dict[str, Any]) -> bool:
-    return bool(info.get("is_success", info.get("success", False)))
+def evaluation_env(
+    env_id: str, env_kwargs: dict[str, Any], n_episodes: int, normalizer: VecNormalize | None = None, first_seed: int = 1000
+) -> VecEnv:
+    """
+    One sub-env per greedy episode, sub-env ``i`` reset with seed ``first_seed + i``, behind a frozen copy of the
+    training env's ``VecNormalize`` when there is one (its statistics are synced before each evaluation).
+    """
+    env: VecEnv = DummyVecEnv([lambda: make_env(env_id, env_kwargs)] * n_episodes)
+    env.seed(first_seed)
+    if normalizer is not None:
+        env = VecNormalize(env, training=False, norm_obs=True, norm_reward=False, norm_obs_keys=normalizer.norm_obs_keys)
+    return env
 
 
-def greedy_success_rate(
-    model: BaseAlgorithm, env: gym.Env, n_episodes: int, normalizer: VecNormalize | None = None, first_seed: int = 1000
-) -> float:
-    """The share of ``n_episodes`` greedy episodes, one reset seed each, whose last step succeeds."""
-    successes = 0
-    for episode in range(n_episodes):
-        obs, _ = env.reset(seed=first_seed + episode)
-        while True:
-            seen = obs if normalizer is None else normalizer.normalize_obs(obs)
-            action, _ = model.predict(seen, deterministic=True)
-            obs, _, terminated, truncated, info = env.step(action)
-            if terminated or truncated:
-                successes += episode_success(info)
-                break
-    return successes / n_episodes
+def greedy_success_rate(model: BaseAlgorithm, env: VecEnv, normalizer: VecNormalize | None = None) -> float:
+    """The share of the evaluation env's greedy episodes (:func:`~sb3_hindsight.evaluation.evaluate_greedy`, one per
+    sub-env) whose last step succeeds."""
+    if normalizer is not None:
+        sync_envs_normalization(normalizer, env)
+    return float(evaluate_greedy(model, env)[2].mean())
 
 
 class SuccessAt(BaseCallback):
@@ -100,15 +102,14 @@ class SuccessAt(BaseCallback):
     Greedy success rates once training has taken each of ``steps`` env steps, checked at the start of every rollout
     (after the previous update) and by :meth:`evaluate_due` after ``learn``; the evaluations' time is kept apart.
 
-    :param env: evaluation env.
+    :param env: evaluation env, from :func:`evaluation_env`.
     :param steps: env step counts.
-    :param n_episodes: greedy episodes per evaluation.
     :param normalizer: the training env's ``VecNormalize``, whose current statistics the evaluation's observations get.
     """
 
-    def __init__(self, env: gym.Env, steps: list[int], n_episodes: int, normalizer: VecNormalize | None = None) -> None:
+    def __init__(self, env: VecEnv, steps: list[int], normalizer: VecNormalize | None = None) -> None:
         super().__init__()
-        self.env, self.steps, self.n_episodes, self.normalizer = env, sorted(steps), n_episodes, normalizer
+        self.env, self.steps, self.normalizer = env, sorted(steps), normalizer
         self.success: dict[int, float] = {}
         self.eval_seconds = 0.0
 
@@ -116,7 +117,7 @@ class SuccessAt(BaseCallback):
         due = [s for s in self.steps if s not in self.success and self.num_timesteps >= s]
         if due:
             start = time.perf_counter()
-            rate = greedy_success_rate(self.model, self.env, self.n_episodes, self.normalizer)
+            rate = greedy_success_rate(self.model, self.env, self.normalizer)
             self.success.update({s: rate for s in due})
             self.eval_seconds += time.perf_counter() - start
             print(f"  {self.num_timesteps} steps: greedy success {rate:.2f}", flush=True)
@@ -157,7 +158,8 @@ def train(
 ) -> dict:
     """:return: ``{"success": {steps: rate}, "seconds": training seconds, "resolved": settings}`` of one run."""
     model, resolved = build(algo, env_id, env_kwargs, seed, hyperparams, max(steps), normalize)
-    callback = SuccessAt(make_env(env_id, env_kwargs), steps, n_eval, model.get_vec_normalize_env())
+    normalizer = model.get_vec_normalize_env()
+    callback = SuccessAt(evaluation_env(env_id, env_kwargs, n_eval, normalizer), steps, normalizer)
     start = time.perf_counter()
     model.learn(max(steps), callback=callback)
     callback.evaluate_due()
